@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -89,11 +90,25 @@ def test_matrices_symmetry_and_gyroscopic_skew(system):
     np.testing.assert_allclose(system.gyroscopic, -system.gyroscopic.T, atol=1e-12)
 
 
-def test_one_rigid_body_mode_in_the_gear_ratio(system):
-    """Free torsion of both shafts coupled by the mesh leaves one rigid-body mode."""
+def _small_eigenvalues(system) -> int:
     eigenvalues = np.linalg.eigvals(np.linalg.solve(system.mass, system.stiffness))
-    small = np.sum(np.abs(eigenvalues) < 1e-6 * np.abs(eigenvalues).max())
-    assert small == 1
+    return int(np.sum(np.abs(eigenvalues) < 1e-9 * np.abs(eigenvalues).max()))
+
+
+def test_one_rigid_body_mode_in_the_gear_ratio():
+    """Free torsion of both shafts coupled by the mesh leaves one rigid-body mode."""
+    config = load_config(EXAMPLE)
+    free = dataclasses.replace(config, rotor2=dataclasses.replace(config.rotor2, drive=None))
+    assert _small_eigenvalues(build_system(free)) == 1
+
+
+def test_the_drive_coupling_holds_the_rigid_body_mode(system):
+    """The example's drive (1e6 N m/rad at rotor 2's node 14) leaves no zero eigenvalue:
+    its lowest torsional mode is sqrt(k/J) with J the train's inertia at rotor 2."""
+    assert _small_eigenvalues(system) == 0
+    lowest = np.sqrt(np.min(np.abs(np.linalg.eigvals(
+        np.linalg.solve(system.mass, system.stiffness))))) / (2 * np.pi)
+    assert 5.0 < lowest < 100.0  # 30 Hz: a soft coupling mode, far below the mesh
 
 
 def test_unbalance_rotates_with_each_rotor(system):
