@@ -57,13 +57,26 @@ def _sweep_errors(func: Callable) -> Callable:
     return wrapper
 
 
-def _sweep_options(func: Callable) -> Callable:
-    """The options shared by `bifurcation` and `sweep`."""
-    options = [
-        click.option("--torque", type=float, default=None,
-                     help="Mean pinion torque [N m] (default: configuration)."),
-        click.option("--viscosity", type=float, default=None,
-                     help="Oil viscosity [cP] (default: configuration)."),
+def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity: bool = True,
+                 lyapunov: bool = True, continuation: bool = True) -> Callable:
+    """Add the options of the sweep commands: the per-point run, the output, the executor.
+
+    ``torque`` / ``viscosity``: add --torque / --viscosity (not for the command that
+    searches that parameter); ``lyapunov``, ``continuation``: add --lyapunov and
+    --continuation (not for the commands that always estimate the exponent, or that run
+    independent points).  Without ``func``, returns the decorator.
+    """
+    if func is None:
+        return functools.partial(_run_options, torque=torque, viscosity=viscosity,
+                                 lyapunov=lyapunov, continuation=continuation)
+    options = []
+    if torque:
+        options.append(click.option("--torque", type=float, default=None,
+                                    help="Mean pinion torque [N m] (default: configuration)."))
+    if viscosity:
+        options.append(click.option("--viscosity", type=float, default=None,
+                                    help="Oil viscosity [cP] (default: configuration)."))
+    options += [
         click.option("--transient", type=int, default=300, show_default=True,
                      help="Mesh periods run before recording, per point."),
         click.option("--record", type=int, default=200, show_default=True,
@@ -73,12 +86,19 @@ def _sweep_options(func: Callable) -> Callable:
         click.option("--section", type=click.Choice(["mesh_period", "pinion_revolution",
                                                      "common_period"]),
                      default="mesh_period", show_default=True, help="Poincaré section."),
-        click.option("--lyapunov", "with_lyapunov", is_flag=True,
-                     help="Also estimate the largest Lyapunov exponent (about 2x the cost)."),
-        click.option("--continuation", type=click.Choice(["up", "down", "both", "off"]),
-                     default="up", show_default=True,
-                     help="Start each point from the previous one's final state along the "
-                          "continuation axis (off: every point from the static equilibrium)."),
+    ]
+    if lyapunov:
+        options.append(
+            click.option("--lyapunov", "with_lyapunov", is_flag=True,
+                         help="Also estimate the largest Lyapunov exponent (about 2x the cost)."))
+    if continuation:
+        options.append(
+            click.option("--continuation", type=click.Choice(["up", "down", "both", "off"]),
+                         default="up", show_default=True,
+                         help="Start each point from the previous one's final state along the "
+                              "continuation axis (off: every point from the static "
+                              "equilibrium)."))
+    options += [
         click.option("-o", "--output", "output", type=click.Path(file_okay=False),
                      required=True, help="Directory for the store, figures and summary."),
         json_option,
@@ -94,6 +114,11 @@ def _sweep_options(func: Callable) -> Callable:
     for option in reversed(options):
         func = option(func)
     return func
+
+
+def _sweep_options(func: Callable) -> Callable:
+    """The options shared by `bifurcation`, `sweep` and `compare-friction`."""
+    return _run_options(func)
 
 
 def _base_config(config_path: str, torque: float | None, viscosity: float | None,
@@ -165,6 +190,9 @@ def sweep_summary(ds, *, elapsed: float | None = None, computed: int | None = No
         "chaotic_intervals": intervals,
         "code_version": ds.attrs.get("code_version", ""),
     }
+    if "xu_extrapolated" in ds:
+        summary["points_xu_extrapolated"] = int(np.count_nonzero(
+            np.asarray(ds["xu_extrapolated"].values, dtype=bool) & done))
     if elapsed is not None:
         summary["wall_time_s"] = elapsed
         summary["points_per_second"] = (computed or 0) / elapsed if elapsed > 0 else None
@@ -369,3 +397,6 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
                 steps_per_period=None, section="mesh_period", with_lyapunov=False,
                 continuation="up", output=str(output), as_json=not progress, resume=True,
                 scheduler=None, workers=None, serial=True, timeout=10.0, emit=False)
+
+
+import gearrotor.cli_maps  # noqa: E402,F401  (registers the operating-map commands on main)

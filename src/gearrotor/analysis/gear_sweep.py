@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -70,6 +71,7 @@ from gearrotor.integrate.engine import make_advance
 from gearrotor.integrate.state import state_from_vector, state_layout
 from gearrotor.io.config import Config
 from gearrotor.system.model import GearRotorSystem, build_system
+from gearrotor.tribology.friction import XuExtrapolationWarning
 
 __all__ = [
     "CHANNELS",
@@ -85,7 +87,7 @@ __all__ = [
 ]
 
 #: Version of the point function; part of every sweep's identity (see code_version).
-CODE_VERSION = "gear_sweep-1"
+CODE_VERSION = "gear_sweep-2"
 
 #: Classification codes of the ``classification`` variable (index = code).
 LABELS = ("periodic", "quasi-periodic", "chaotic", "undetermined", "diverged")
@@ -250,6 +252,9 @@ def gear_sweep_schema(config: Config, options: GearSweepOptions,
                        description="period in section samples (-1: not periodic)"),
         ResultVariable("record_common_periods", unit="1",
                        description="length of the section record in common periods T_c"),
+        ResultVariable("xu_extrapolated", dtype="bool",
+                       description="the entrainment velocity left the 40 m/s range of the "
+                                   "Xu et al. friction regression (mu_EHL extrapolated)"),
     ]
     return ResultSchema(tuple(variables), state_size=state_size)
 
@@ -321,7 +326,7 @@ def _diverged(n: int, state_size: int) -> tuple[dict[str, Any], np.ndarray]:
     result |= {"contact_fraction": math.nan, "zero_one_K": math.nan,
                "lyapunov_exponent": math.nan, "lyapunov_per_common_period": math.nan,
                "classification": LABELS.index("diverged"), "period": -1,
-               "record_common_periods": math.nan}
+               "record_common_periods": math.nan, "xu_extrapolated": False}
     return result, np.full(state_size, np.nan)
 
 
@@ -355,7 +360,23 @@ def gear_rotor_point(config: Config, coords: Mapping[str, float],
     A :class:`~gearrotor.integrate.SimulationError` (divergence, NaN) is a
     result, not an error: classification "diverged", NaN values and a NaN
     state. Deterministic in its arguments (fixed seeds in the indicators).
+    The :class:`~gearrotor.tribology.friction.XuExtrapolationWarning` of the
+    point is not printed (a sweep would print it at every point) but stored
+    as ``xu_extrapolated``.
     """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", XuExtrapolationWarning)
+        result, state = _gear_rotor_point(config, initial_state, options)
+    for item in caught:
+        if not issubclass(item.category, XuExtrapolationWarning):
+            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
+    result["xu_extrapolated"] = any(issubclass(w.category, XuExtrapolationWarning)
+                                    for w in caught)
+    return result, state
+
+
+def _gear_rotor_point(config: Config, initial_state: np.ndarray | None,
+                      options: GearSweepOptions) -> tuple[dict[str, Any], np.ndarray]:
     system = build_system(config)
     teeth = system.geometry.teeth
     n_section = section_length(teeth, options)

@@ -1,0 +1,311 @@
+"""The operating-map commands: critical-viscosity, critical-torque, sensitivity.
+
+Registered on :data:`gearrotor.cli.main` when this module is imported.
+
+- ``critical-viscosity`` / ``critical-torque`` write ``DIR/critical.zarr`` (one
+  bisection per speed, :mod:`gearrotor.analysis.critical`), ``DIR/critical_viscosity``
+  or ``DIR/critical_torque`` (.png/.svg) and ``DIR/summary.json``.
+- ``sensitivity`` writes one speed sweep per parameter value (``DIR/viscosity`` and
+  ``DIR/torque``, each a store with its bifurcation figures), ``DIR/sensitivity``
+  (.png/.svg, paper Fig. 14) and ``DIR/summary.json``.
+
+Every command resumes with ``--resume``, runs on the local Dask cluster by default
+(``--workers``, ``--scheduler``, ``--serial``), and exits with code 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from gearrotor.cli import (
+    UsageError,
+    _emit,
+    _handle_errors,
+    _json_safe,
+    config_argument,
+    main,
+    parse_speed_grid,
+)
+from gearrotor.cli_sweeps import (
+    _base_config,
+    _executor,
+    _run,
+    _run_options,
+    _runs,
+    _sweep_errors,
+)
+
+__all__ = ["critical_torque", "critical_viscosity", "sensitivity"]
+
+CRITICAL_STORE = "critical.zarr"
+
+
+def parse_range(text: str, *, option: str) -> tuple[float, float]:
+    """``LO:HI`` with 0 < LO < HI.
+
+    >>> parse_range("10:100", option="--viscosity-range")
+    (10.0, 100.0)
+    """
+    parts = text.split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        low, high = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise UsageError(f"{option} must be LO:HI, e.g. 5:100, got {text!r}") from None
+    if not (np.isfinite(low) and np.isfinite(high) and 0 < low < high):
+        raise UsageError(f"{option} needs 0 < LO < HI, got {text!r}")
+    return low, high
+
+
+def _speed_axis(speeds: str):
+    from gearrotor.analysis.sweep import SweepAxis
+
+    grid = parse_speed_grid(speeds, option="--speeds")
+    if grid[0] <= 0:
+        raise UsageError(f"--speeds must start above 0 rpm, got {speeds!r}")
+    return SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
+
+
+def _critical_summary(ds, *, scale: float, display: str, elapsed: float | None,
+                      computed: int | None) -> dict[str, Any]:
+    from gearrotor.analysis.critical import STATUSES
+    from gearrotor.analysis.gear_sweep import LABELS
+
+    done = np.asarray(ds["done"].values, dtype=bool)
+    speeds = np.asarray(ds["speed"].values, dtype=float) * 30.0 / np.pi
+    status = np.asarray(ds["status"].values)
+    classes = np.asarray(ds["evaluated_class"].values)[done].ravel()
+    counts = {label: int(np.count_nonzero(classes == i)) for i, label in enumerate(LABELS)}
+    chaos_found = done & (status != STATUSES.index("never_chaotic"))
+    intervals = [{"start": float(speeds[a]), "stop": float(speeds[b])}
+                 for a, b in _runs(chaos_found)]
+
+    def shown(name):
+        values = np.asarray(ds[name].values, dtype=float) * scale
+        return [float(v) if d else None for v, d in zip(values, done, strict=True)]
+
+    summary: dict[str, Any] = {
+        "points": int(done.size), "points_done": int(done.sum()),
+        "speeds_rpm": speeds.tolist(), "unit": display,
+        "critical": shown("critical"), "bracket_low": shown("bracket_low"),
+        "bracket_high": shown("bracket_high"), "safe_limit": shown("safe_limit"),
+        "status": [STATUSES[s] if d and 0 <= s < len(STATUSES) else None
+                   for s, d in zip(status, done, strict=True)],
+        "status_counts": {name: int(np.count_nonzero(done & (status == i)))
+                          for i, name in enumerate(STATUSES)},
+        "counts": counts, "chaotic_intervals": intervals,
+        "runs": int(np.asarray(ds["n_evaluations"].values)[done].sum()),
+        "code_version": ds.attrs.get("code_version", ""),
+    }
+    if elapsed is not None:
+        summary["wall_time_s"] = elapsed
+        summary["points_per_second"] = (computed or 0) / elapsed if elapsed > 0 else None
+    return summary
+
+
+def _run_critical(config_path: str, speeds: str, *, parameter: str, unit: str, low: float,
+                  high: float, chaotic_side: str, tolerance: float, scale: float,
+                  display: str, y_label: str, figure: str, overrides: dict[str, Any],
+                  transient, record, steps_per_period, section, output, as_json, resume,
+                  scheduler, workers, serial, timeout) -> dict[str, Any]:
+    from gearrotor.analysis import critical, gear_sweep
+    from gearrotor.analysis.sweep import SweepPlan
+    from gearrotor.io.store import open_sweep
+    from gearrotor.parallel.executor import run_sweep
+    from gearrotor.plots.critical import plot_critical_map
+    from gearrotor.plots.style import save_figure
+
+    executor = _executor(serial, scheduler)
+    axis = _speed_axis(speeds)
+    cfg = _base_config(config_path, overrides.pop("torque", None),
+                       overrides.pop("viscosity", None), overrides)
+    steps = cfg.solver.steps_per_mesh_period if steps_per_period is None else steps_per_period
+    point = gear_sweep.GearSweepOptions(steps_per_mesh_period=steps, transient=transient,
+                                        record=record, section=section, with_lyapunov=True)
+    options = critical.CriticalOptions(parameter=parameter, low=low, high=high,
+                                       chaotic_side=chaotic_side, point=point,
+                                       relative_tolerance=tolerance, unit=unit)
+    out = Path(output)
+    out.mkdir(parents=True, exist_ok=True)
+    run = run_sweep(SweepPlan((axis,)), critical.point_function(options), cfg,
+                    critical.critical_schema(options), store_path=out / CRITICAL_STORE,
+                    executor=executor, workers=workers, resume=resume,
+                    progress=not as_json, code_version=critical.code_version(options),
+                    timeout=timeout)
+    ds = open_sweep(run.store_path).load()
+    summary = _critical_summary(ds, scale=scale, display=display, elapsed=run.elapsed,
+                                computed=run.n_computed)
+    fig = plot_critical_map(ds, scale=scale, y_label=y_label, chaotic_side=chaotic_side)
+    summary |= {"parameter": parameter, "range": [low * scale, high * scale],
+                "relative_tolerance": tolerance, "chaotic_side": chaotic_side,
+                "store": str(run.store_path), "executor": run.executor,
+                "workers": run.workers, "points_computed": run.n_computed,
+                "points_skipped": run.n_skipped,
+                "figures": [str(p) for p in save_figure(fig, out / figure)]}
+    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    lines = [f"{summary['points_done']} of {summary['points']} speeds, {summary['runs']} runs: "
+             + ", ".join(f"{k} {v}" for k, v in summary["status_counts"].items() if v)]
+    for rpm, value, state in zip(summary["speeds_rpm"], summary["critical"],
+                                 summary["status"], strict=True):
+        text = f"{value:.4g} {display}" if value is not None and np.isfinite(value) else "-"
+        lines.append(f"  {rpm:8.0f} rpm  {state or 'not done':15s} {text}")
+    _emit(summary, as_json, lines + summary["figures"])
+    return summary
+
+
+_TOLERANCE = click.option("--tolerance", type=float, default=0.05, show_default=True,
+                          help="Relative width of the final bisection bracket.")
+
+
+@main.command(name="critical-viscosity")
+@config_argument
+@click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
+@click.option("--viscosity-range", "viscosity_range", required=True,
+              help="LO:HI in cP: the bracket searched at each speed.")
+@_TOLERANCE
+@_run_options(viscosity=False, lyapunov=False, continuation=False)
+@_handle_errors
+@_sweep_errors
+def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance: float,
+                       torque: float | None, **options) -> None:
+    """Per speed, the lowest oil viscosity above which the response is not chaotic (Fig. 10).
+
+    A bisection in log(viscosity) at each speed (independent points, in parallel); each
+    run estimates the largest Lyapunov exponent.
+    """
+    low, high = parse_range(viscosity_range, option="--viscosity-range")
+    _run_critical(config, speeds, parameter="lubricant.viscosity", unit="Pa s",
+                  low=low * 1e-3, high=high * 1e-3, chaotic_side="below", tolerance=tolerance,
+                  scale=1e3, display="cP", y_label="critical viscosity [cP]",
+                  figure="critical_viscosity", overrides={"torque": torque}, **options)
+
+
+@main.command(name="critical-torque")
+@config_argument
+@click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
+@click.option("--torque-range", "torque_range", required=True,
+              help="LO:HI in N m: the bracket searched at each speed.")
+@click.option("--rated-torque", "rated_torque", type=float, default=None,
+              help="Rated torque [N m] the critical torque is divided by "
+                   "(default: analysis.rated_torque).")
+@_TOLERANCE
+@_run_options(torque=False, lyapunov=False, continuation=False)
+@_handle_errors
+@_sweep_errors
+def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: float | None,
+                    tolerance: float, viscosity: float | None, **options) -> None:
+    """Per speed, the highest torque below which the response is not chaotic, ÷ rated (Fig. 13).
+
+    A bisection in log(torque) at each speed; values in the summary and figure are
+    dimensionless (critical torque / rated torque).
+    """
+    from gearrotor.cli import _load
+
+    low, high = parse_range(torque_range, option="--torque-range")
+    rated = rated_torque if rated_torque is not None else _load(config)[0].analysis.rated_torque
+    if not (rated and np.isfinite(rated) and rated > 0):
+        raise UsageError(f"--rated-torque must be > 0 N m, got {rated!r}")
+    _run_critical(config, speeds, parameter="operating.torque", unit="N m", low=low,
+                  high=high, chaotic_side="above", tolerance=tolerance, scale=1.0 / rated,
+                  display="x rated torque",
+                  y_label=f"critical torque / rated torque ({rated:g} N m) [-]",
+                  figure="critical_torque", overrides={"viscosity": viscosity}, **options)
+
+
+def _parse_variations(text: str) -> list[float]:
+    try:
+        values = sorted({float(v) for v in text.split(",")})
+    except ValueError:
+        raise UsageError(f"--variations must be rates like 0.1,0.2,0.3, got {text!r}") from None
+    if not values or any(not (0 < v < 1) for v in values):
+        raise UsageError(f"--variations must be rates in (0, 1), got {text!r}")
+    return values
+
+
+@main.command()
+@config_argument
+@click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
+@click.option("--variations", default="0.2,0.4", show_default=True,
+              help="Variation rates |Δp/p0| of each parameter, applied down and up.")
+@click.option("--parameters", default="viscosity,torque", show_default=True,
+              help="Parameters varied: viscosity, torque or both.")
+@_run_options(lyapunov=False)
+@_handle_errors
+@_sweep_errors
+def sensitivity(config: str, speeds: str, variations: str, parameters: str,
+                **options) -> None:
+    """Chaotic speed range Q and its variation rate |ΔQ/Q| against |Δη/η0| and |ΔM/M| (Fig. 14).
+
+    One speed sweep per parameter value p0 (1 ± rate), continuation along the speed,
+    chains in parallel; each point estimates the largest Lyapunov exponent.
+    """
+    from gearrotor.analysis.gear_sweep import LABELS
+    from gearrotor.analysis.sensitivity import chaotic_speed_range, variation_rates
+    from gearrotor.analysis.sweep import SweepAxis
+    from gearrotor.io.store import open_sweep
+    from gearrotor.plots.critical import plot_sensitivity
+    from gearrotor.plots.style import save_figure
+
+    rates = _parse_variations(variations)
+    names = [p.strip() for p in parameters.split(",") if p.strip()]
+    paths = {"viscosity": ("lubricant.viscosity", "Pa s", "cP", 1e3),
+             "torque": ("operating.torque", "N m", "N m", 1.0)}
+    if not names or any(n not in paths for n in names) or len(set(names)) != len(names):
+        raise UsageError(f"--parameters must list viscosity and/or torque, got {parameters!r}")
+    axis = _speed_axis(speeds)
+    base = _base_config(config, options["torque"], options["viscosity"])
+    out = Path(options.pop("output"))
+    as_json = options.pop("as_json")
+    summary: dict[str, Any] = {"speeds_rpm": [v * 30 / np.pi for v in axis.values],
+                               "variations": rates, "parameters": {}}
+    series = {}
+    for name in names:
+        path, unit, display, scale = paths[name]
+        p0 = float(base.lubricant.viscosity if name == "viscosity" else base.operating.torque)
+        values = sorted({p0} | {p0 * (1 - r) for r in rates} | {p0 * (1 + r) for r in rates})
+        p_axis = SweepAxis(path, tuple(values), unit=unit, display_unit=display, name=name)
+        run = _run(config, [axis, p_axis], output=str(out / name), as_json=True,
+                   with_lyapunov=True, emit=False, **options)
+        ds = open_sweep(run["store"]).load()
+        branch = ds.isel(direction=0) if "direction" in ds.dims else ds
+        chaotic = np.asarray(branch["classification"].values) == LABELS.index("chaotic")
+        chaotic &= np.asarray(branch["done"].values, dtype=bool)
+        order = list(branch["done"].dims)
+        if order.index("speed") != 0:
+            chaotic = chaotic.T
+        speeds_rpm = np.asarray(branch["speed"].values) * 30 / np.pi
+        q = np.array([chaotic_speed_range(speeds_rpm, chaotic[:, k])
+                      for k in range(len(values))])
+        rate_p, rate_q = variation_rates(values, q, p0)
+        series[f"{name} |Δ{'η/η0' if name == 'viscosity' else 'M/M'}|"] = (rate_p, rate_q)
+        summary["parameters"][name] = {
+            "base_value": p0 * scale, "unit": display,
+            "values": [v * scale for v in values], "chaotic_range_rpm": q.tolist(),
+            "parameter_rate": rate_p.tolist(), "chaotic_range_rate": rate_q.tolist(),
+            "chaotic_intervals": run["chaotic_intervals"], "counts": run["counts"],
+            "store": run["store"], "wall_time_s": run.get("wall_time_s"),
+        }
+    base_q = {n: summary["parameters"][n]["chaotic_range_rpm"][
+        summary["parameters"][n]["values"].index(summary["parameters"][n]["base_value"])]
+        for n in names}
+    summary["base_chaotic_range_rpm"] = base_q
+    if not any(base_q.values()):
+        summary["note"] = ("no chaotic speed at the base parameters: Q = 0, so the variation "
+                           "rate |ΔQ/Q| is undefined (NaN) and the chart shows no points")
+    fig = plot_sensitivity(series)
+    summary["figures"] = [str(p) for p in save_figure(fig, out / "sensitivity")]
+    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    lines = []
+    for name, entry in summary["parameters"].items():
+        lines.append(f"{name}: Q = " + ", ".join(
+            f"{q:.0f} rpm at {v:.4g} {entry['unit']}"
+            for v, q in zip(entry["values"], entry["chaotic_range_rpm"], strict=True)))
+    if "note" in summary:
+        lines.append(summary["note"])
+    _emit(summary, as_json, lines + summary["figures"])
