@@ -66,7 +66,7 @@ from gearrotor.analysis.simulate import (
     run_problem,
 )
 from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError
-from gearrotor.integrate import SimulationError, static_equilibrium
+from gearrotor.integrate import SimulationError, prepare, static_equilibrium
 from gearrotor.integrate.engine import make_advance
 from gearrotor.integrate.state import state_from_vector, state_layout
 from gearrotor.io.config import Config
@@ -87,7 +87,7 @@ __all__ = [
 ]
 
 #: Version of the point function; part of every sweep's identity (see code_version).
-CODE_VERSION = "gear_sweep-2"
+CODE_VERSION = "gear_sweep-3"
 
 #: Classification codes of the ``classification`` variable (index = code).
 LABELS = ("periodic", "quasi-periodic", "chaotic", "undetermined", "diverged")
@@ -125,12 +125,17 @@ class GearSweepOptions:
         ``record // (mesh periods per section period)`` samples.
     with_lyapunov : bool
         Estimate the largest Lyapunov exponent (two trajectories from the final
-        state, ``lyapunov_intervals`` renormalisations of one mesh period each,
-        the first ``lyapunov_discard`` not counted). Default False: it runs two
-        more trajectories of ``lyapunov_intervals + lyapunov_discard`` mesh
-        periods in short calls, roughly doubling the cost of a point.
-    lyapunov_intervals, lyapunov_discard : int
-        See ``with_lyapunov`` [-]. Defaults 200 and 20.
+        state, ``lyapunov_intervals`` renormalisations every
+        ``lyapunov_interval_periods`` mesh periods, the first ``lyapunov_discard``
+        not counted). Default False: it runs two more trajectories of
+        ``(lyapunov_intervals + lyapunov_discard) * lyapunov_interval_periods``
+        mesh periods, roughly doubling the cost of a point.
+    lyapunov_intervals, lyapunov_discard, lyapunov_interval_periods : int
+        See ``with_lyapunov`` [-]. Defaults 20, 2 and 10 (220 mesh periods, as
+        many as the default transient + record need to settle and show a trend;
+        renormalising every 10 mesh periods rather than every one keeps the
+        separation in its linear range, e^(λ 10 T_m) stays within 1e-3 .. 1e3 for
+        |λ T_c| < 2600, and makes 44 short runs instead of 440).
     tolerance : float
         Relative tolerance of the period detection of the classifier [-]
         (see :func:`gearrotor.analysis.classify.classify_response`). Default 1e-6.
@@ -143,14 +148,16 @@ class GearSweepOptions:
     record: int = 200
     section: str = "mesh_period"
     with_lyapunov: bool = False
-    lyapunov_intervals: int = 200
-    lyapunov_discard: int = 20
+    lyapunov_intervals: int = 20
+    lyapunov_discard: int = 2
+    lyapunov_interval_periods: int = 10
     tolerance: float = 1e-6
     method: str = "kernel"
 
     def __post_init__(self) -> None:
         for name, minimum in (("steps_per_mesh_period", 4), ("transient", 0), ("record", 1),
-                              ("lyapunov_intervals", 1), ("lyapunov_discard", 0)):
+                              ("lyapunov_intervals", 1), ("lyapunov_discard", 0),
+                              ("lyapunov_interval_periods", 1)):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int | np.integer) \
                     or value < minimum:
@@ -297,8 +304,10 @@ def _statistics(values: np.ndarray) -> tuple[float, float, float]:
     return float(finite.min()), float(finite.mean()), float(finite.max())
 
 
-def _lyapunov(gp: GearRotorProblem, state, options: GearSweepOptions) -> float:
-    """Largest Lyapunov exponent [1/s] from ``state``, intervals of one mesh period.
+def _lyapunov(gp: GearRotorProblem, prepared, state, options: GearSweepOptions) -> float:
+    """Largest Lyapunov exponent [1/s] from ``state``, intervals of
+    ``options.lyapunov_interval_periods`` mesh periods (``prepared``: the step data of
+    ``gp.problem``).
 
     The separation is measured on q and q'/omega_m (omega_m = 2 pi f_m, so both
     parts are in m or rad); the tooth force, coupling values and hook state
@@ -311,7 +320,8 @@ def _lyapunov(gp: GearRotorProblem, state, options: GearSweepOptions) -> float:
     weights[layout["displacement"]] = 1.0
     weights[layout["velocity"]] = mesh_period / (2.0 * math.pi)
     result = largest_lyapunov_two_trajectory(
-        make_advance(problem, method=options.method), state, interval=mesh_period,
+        make_advance(prepared, method=options.method), state,
+        interval=mesh_period * options.lyapunov_interval_periods,
         n_intervals=options.lyapunov_intervals, n_discard=options.lyapunov_discard,
         weights=weights)
     return float(result.exponent)
@@ -389,9 +399,10 @@ def _gear_rotor_point(config: Config, initial_state: np.ndarray | None,
     stride = gp.strides[options.section]
     # One seed step before the window: mesh_channels_dataset drops the first sample.
     skip = max(options.transient * N - 1, 0)
+    prepared = prepare(gp.problem, method=options.method)  # once for the run and Lyapunov
     try:
         run = run_problem(gp, initial_state=start, n_steps=(options.transient + options.record) * N,
-                          skip_steps=skip, dofs=dofs, method=options.method)
+                          skip_steps=skip, dofs=dofs, method=options.method, prepared=prepared)
     except SimulationError:
         return _diverged(n_section, state_size)
     ds = mesh_channels_dataset(gp, result_dataset(gp, run, dofs))
@@ -405,7 +416,8 @@ def _gear_rotor_point(config: Config, initial_state: np.ndarray | None,
     result["contact_fraction"] = float(np.mean(ds["contact_regime"].values != 0))
     k_value = float(zero_one_test(y).K) if n_section >= 30 else None
     common_period = gp.strides["common_period"] * gp.problem.time_step
-    lyap = _lyapunov(gp, run.final_state, options) if options.with_lyapunov else None
+    lyap = (_lyapunov(gp, prepared, run.final_state, options) if options.with_lyapunov
+            else None)
     verdict = classify_section(np.column_stack([y, deflection]), teeth=teeth,
                                section=options.section, zero_one_K=k_value,
                                lyapunov_exponent=lyap, common_period_duration=common_period,

@@ -188,13 +188,17 @@ def default_record_dofs(system: GearRotorSystem) -> dict[str, int]:
 
 def run_problem(gp: GearRotorProblem, *, initial_state: MeshState | None, n_steps: int,
                 skip_steps: int, dofs: dict[str, int], method: str = "kernel",
-                progress: Callable | None = None) -> IntegrationResult:
-    """Integrate from the static equilibrium (or a given state), record after the transient."""
+                progress: Callable | None = None, prepared=None) -> IntegrationResult:
+    """Integrate from the static equilibrium (or a given state), record after the transient.
+
+    ``prepared``: the step data of ``gp.problem`` (``gearrotor.integrate.prepare``), when
+    the caller integrates the same problem again (default: prepared here).
+    """
     state = initial_state if initial_state is not None else static_equilibrium(gp.problem)
     record = Recording(dofs=tuple(dofs.values()), every=1, skip_steps=skip_steps,
                        poincare_strides=tuple(gp.strides.values()))
-    return integrate(gp.problem, initial_state=state, n_steps=n_steps, record=record,
-                     method=method, progress=progress)
+    return integrate(gp.problem if prepared is None else prepared, initial_state=state,
+                     n_steps=n_steps, record=record, method=method, progress=progress)
 
 
 def result_dataset(gp: GearRotorProblem, result: IntegrationResult,

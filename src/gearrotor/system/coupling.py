@@ -376,13 +376,16 @@ def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
     # e_T and b_eff of every step for a loaded and an unloaded last flank.
     loaded_view = mesh_state(deflection=zeros, deflection_rate=zeros, phase_index=j,
                              previous=MeshCoupling(np.abs(p_prev), zeros, np.ones(n)), **kw)
-    unloaded_view = mesh_state(deflection=zeros, deflection_rate=zeros, phase_index=j,
-                               previous=MeshCoupling(zeros, zeros, zeros), **kw)
+    # Without load e_T and b_eff depend on the phase only: evaluate each phase once.
+    phases, first = np.unique(j, return_inverse=True)
+    none = np.zeros(phases.size)
+    unloaded = mesh_state(deflection=none, deflection_rate=none, phase_index=phases,
+                          previous=MeshCoupling(none, none, none), **kw)
     # Chain of the hook states: flank and F_m of step n-1 (Eq. 4), k of step n (Eq. 8).
     e_loaded = loaded_view.thermal_thickening.tolist()
     b_loaded = loaded_view.effective_half_backlash.tolist()
-    e_unloaded = unloaded_view.thermal_thickening.tolist()
-    b_unloaded = unloaded_view.effective_half_backlash.tolist()
+    e_unloaded = np.asarray(unloaded.thermal_thickening)[first].tolist()
+    b_unloaded = np.asarray(unloaded.effective_half_backlash)[first].tolist()
     k_table = tables.mesh_stiffness[j].tolist()
     c_table = tables.mesh_damping[j].tolist()
     side_prev = np.zeros(n, dtype=np.int64)
