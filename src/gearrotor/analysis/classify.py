@@ -184,9 +184,13 @@ def classify_response(
        torus, transient chaos before the orbit settles). A
        positive λ means the orbit is not a stable periodic one, so this label
        does not need the record of rule 3.
-    3. **undetermined** if the record has fewer than 2 p_max samples: a period
-       up to p_max could not be excluded, so periodic and quasi-periodic cannot
-       be told apart (a T_c-periodic response over 150 pinion revolutions).
+    3. If the record has fewer than 2 p_max samples, a period up to p_max could
+       not be excluded, so the samples cannot tell periodic from quasi-periodic
+       (a T_c-periodic response over 150 pinion revolutions). Then **periodic**
+       with ``period`` None (not resolved) if λ·T_c < -``lyapunov_threshold``
+       and K does not say chaos: a negative largest exponent means a stable
+       orbit, and the stable orbits of a T_c-periodic forcing are periodic (a
+       quasi-periodic torus has a zero exponent); else **undetermined**.
     4. **undetermined** if neither indicator is given, if only one is given and
        it says chaos, if they disagree, or if λ·T_c < -``lyapunov_threshold``
        (a stable periodic orbit whose period exceeds p_max, or a transient that
@@ -334,6 +338,14 @@ def classify_response(
         )
 
     # Rule 3: record too short to exclude a period up to max_period.
+    if detection.status == "record_too_short" and lyap_vote == "negative" \
+            and k_vote != "chaos":
+        return result(
+            "periodic",
+            f"λ·T_c = {lyap_text} < -{lyapunov_threshold:g}: the orbit is stable, hence "
+            "periodic (its period a multiple of T_c, the period of the forcing); the record "
+            f"of {n} samples ({length:g} common periods) is too short to resolve the period",
+        )
     if detection.status == "record_too_short":
         return result(
             "undetermined",
