@@ -94,8 +94,9 @@ def test_tc_periodic_record_over_150_samples_is_undetermined():
 
 def test_short_record_with_a_negative_exponent_is_periodic_with_unresolved_period():
     """150 samples cannot show period 129, but λ·T_c = -5 says the orbit is stable: a
-    stable orbit of a T_c-periodic forcing is periodic (period None: not resolved).
-    With K saying chaos, or λ·T_c within the threshold, it stays undetermined."""
+    stable orbit of a T_c-periodic forcing is periodic (period None: not resolved),
+    whatever K says (K is fooled by periodic records).  With λ·T_c within the threshold,
+    or without λ, it stays undetermined."""
     x = periodic_129_record(150 / TC)
     common = dict(section_samples=x, section="pinion_revolution",
                   record_length_in_common_periods=150 / TC, common_period_duration=1.29)
@@ -103,7 +104,8 @@ def test_short_record_with_a_negative_exponent_is_periodic_with_unresolved_perio
     assert (c.label, c.period) == ("periodic", None)
     assert "too short to resolve the period" in c.reason
     assert classify_response(**common, lyapunov_exponent=-5.0 / 1.29,
-                             zero_one_K=0.95).label == "undetermined"
+                             zero_one_K=0.74).label == "periodic"
+    assert classify_response(**common, zero_one_K=0.3).label == "undetermined"
     assert classify_response(**common, lyapunov_exponent=-0.05 / 1.29,
                              zero_one_K=0.3).label == "undetermined"
 

@@ -187,10 +187,12 @@ def classify_response(
     3. If the record has fewer than 2 p_max samples, a period up to p_max could
        not be excluded, so the samples cannot tell periodic from quasi-periodic
        (a T_c-periodic response over 150 pinion revolutions). Then **periodic**
-       with ``period`` None (not resolved) if λ·T_c < -``lyapunov_threshold``
-       and K does not say chaos: a negative largest exponent means a stable
-       orbit, and the stable orbits of a T_c-periodic forcing are periodic (a
-       quasi-periodic torus has a zero exponent); else **undetermined**.
+       with ``period`` None (not resolved) if λ·T_c < -``lyapunov_threshold``:
+       a negative largest exponent means a stable orbit, and the stable orbits
+       of a T_c-periodic forcing are periodic (a quasi-periodic torus has a zero
+       exponent). K does not veto it: as in rule 1, K is fooled by periodic
+       records (a short, densely sampled stretch of a T_c-periodic orbit drifts
+       smoothly and gives |K| ≈ 0.7). Else **undetermined**.
     4. **undetermined** if neither indicator is given, if only one is given and
        it says chaos, if they disagree, or if λ·T_c < -``lyapunov_threshold``
        (a stable periodic orbit whose period exceeds p_max, or a transient that
@@ -338,8 +340,7 @@ def classify_response(
         )
 
     # Rule 3: record too short to exclude a period up to max_period.
-    if detection.status == "record_too_short" and lyap_vote == "negative" \
-            and k_vote != "chaos":
+    if detection.status == "record_too_short" and lyap_vote == "negative":
         return result(
             "periodic",
             f"λ·T_c = {lyap_text} < -{lyapunov_threshold:g}: the orbit is stable, hence "

@@ -87,7 +87,7 @@ __all__ = [
 ]
 
 #: Version of the point function; part of every sweep's identity (see code_version).
-CODE_VERSION = "gear_sweep-3"
+CODE_VERSION = "gear_sweep-4"
 
 #: Classification codes of the ``classification`` variable (index = code).
 LABELS = ("periodic", "quasi-periodic", "chaotic", "undetermined", "diverged")
@@ -201,7 +201,7 @@ def code_version(options: GearSweepOptions) -> str:
     """:data:`CODE_VERSION` with the options, for ``run_sweep(code_version=...)``.
 
     >>> code_version(GearSweepOptions(steps_per_mesh_period=64)).split(";")[:3]
-    ['gear_sweep-1', 'lyapunov_discard=20', 'lyapunov_intervals=200']
+    ['gear_sweep-4', 'lyapunov_discard=2', 'lyapunov_interval_periods=10']
     """
     fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()))
     return f"{CODE_VERSION};{fields}"
