@@ -16,6 +16,7 @@ Every command resumes with ``--resume``, runs on the local Dask cluster by defau
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 from typing import Any
 
@@ -252,6 +253,7 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
     from gearrotor.plots.critical import plot_sensitivity
     from gearrotor.plots.style import save_figure
 
+    started = time.perf_counter()
     rates = _parse_variations(variations)
     names = [p.strip() for p in parameters.split(",") if p.strip()]
     paths = {"viscosity": ("lubricant.viscosity", "Pa s", "cP", 1e3),
@@ -298,6 +300,9 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
     if not any(base_q.values()):
         summary["note"] = ("no chaotic speed at the base parameters: Q = 0, so the variation "
                            "rate |ΔQ/Q| is undefined (NaN) and the chart shows no points")
+    summary["wall_time_s"] = time.perf_counter() - started
+    points = sum(len(e["values"]) for e in summary["parameters"].values()) * len(axis.values)
+    summary["points_per_second"] = points / summary["wall_time_s"]
     fig = plot_sensitivity(series)
     summary["figures"] = [str(p) for p in save_figure(fig, out / "sensitivity")]
     (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")

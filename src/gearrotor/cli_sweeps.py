@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 import json
 import sys
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -339,6 +340,7 @@ def compare_friction(config: str, speeds: str, friction: float | None, **options
     from gearrotor.plots.style import save_figure
     from gearrotor.plots.sweep import plot_friction_comparison
 
+    started = time.perf_counter()
     grid = parse_speed_grid(speeds, option="--speeds")
     if grid[0] <= 0:
         raise UsageError(f"--speeds must start above 0 rpm, got {speeds!r}")
@@ -367,11 +369,15 @@ def compare_friction(config: str, speeds: str, friction: float | None, **options
                 stores[name]["flash_temperature_max"].values).ravel()],
             "friction_coefficient_mean": [float(v) for v in np.asarray(
                 stores[name]["friction_coefficient_mean"].values).ravel()],
+            "counts": summaries[name]["counts"],
+            "chaotic_intervals": summaries[name]["chaotic_intervals"],
             "store": summaries[name]["store"],
             "wall_time_s": summaries[name].get("wall_time_s"),
+            "points_per_second": summaries[name].get("points_per_second"),
         }
         for name in stores
     }
+    summary["wall_time_s"] = time.perf_counter() - started
     summary["speeds_rpm"] = [float(v) * 30.0 / np.pi for v in grid]
     summary["constant_friction"] = mu
     summary["figures"] = [str(p) for p in paths]
