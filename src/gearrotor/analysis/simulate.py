@@ -243,12 +243,15 @@ def result_dataset(gp: GearRotorProblem, result: IntegrationResult,
     return ds
 
 
-def mesh_channels_dataset(gp: GearRotorProblem, ds: xr.Dataset) -> xr.Dataset:
+def mesh_channels_dataset(gp: GearRotorProblem, ds: xr.Dataset, *,
+                          integrals: str = "compiled") -> xr.Dataset:
     """Every mesh channel of the recorded steps, as the coupling hook saw them.
 
     The tribology of step n follows from step n-1 (the ``lagged`` coupling), so
     the recorded window must be contiguous (recorded every step); its first
-    sample only seeds the second and is dropped.
+    sample only seeds the second and is dropped.  ``integrals``: see
+    :func:`gearrotor.system.coupling.hook_channels` (default the compiled
+    reduction; ``"numpy"`` for the reference).
     """
     from gearrotor.gearmesh.force import CHANNEL_UNITS
 
@@ -259,6 +262,7 @@ def mesh_channels_dataset(gp: GearRotorProblem, ds: xr.Dataset) -> xr.Dataset:
         deflection_rate=ds["mesh_deflection_rate"].values,
         tooth_force=ds["tooth_force"].values,
         phase_index=ds["phase_index"].values,
+        integrals=integrals,
     )
     data = {name: (("time",), np.asarray(values), {"units": CHANNEL_UNITS[name]})
             for name, values in channels._asdict().items() if name != "iterations"}

@@ -111,6 +111,7 @@ from gearrotor.gearmesh.parameters import MeshOptions, MeshParameters, half_back
 from gearrotor.gearmesh.stiffness import mesh_stiffness_series_thermal
 from gearrotor.gearmesh.tables import MeshTables
 from gearrotor.tribology.film import (
+    FILM_SHARE_FIT_FIRST_ZERO,
     asperity_load_share_continuous,
     asperity_load_share_paper,
 )
@@ -391,8 +392,35 @@ class _Integrals(NamedTuple):
     flash_temperature: np.ndarray
 
 
-def _contact_integrals(phase_index, load_per_length, tables, parameters, options, scalars):
-    """Steps 2-5 reduced over the contact (chunked over the states)."""
+def _contact_integrals_compiled(phase_index, load_per_length, tables, parameters, options,
+                                scalars):
+    """:func:`_contact_integrals` by the compiled loop of ``kernels.contact_integrals``."""
+    from gearrotor.kernels.contact_integrals import contact_integrals
+
+    values = contact_integrals(
+        np.ascontiguousarray(phase_index, dtype=np.int64),
+        np.ascontiguousarray(load_per_length, dtype=float), tables.active,
+        tables.film_coefficient, tables.friction_group_coefficient,
+        tables.friction_ehl_coefficient, tables.flash_coefficient, tables.weight,
+        tables.weight_sign, tables.weight_sign_arm_pinion, tables.weight_sign_arm_wheel,
+        tables.contact_length, tables.film_coefficient_min,
+        float(tables.film_coefficient_pitch), scalars.film, scalars.ehl, scalars.log_nu,
+        scalars.flash, parameters.composite_roughness, parameters.boundary_friction,
+        parameters.constant_friction, options.friction_model == "lubrication",
+        options.load_sharing == "paper", FILM_SHARE_FIT_FIRST_ZERO, XU_B2, XU_B4, XU_B5)
+    return _Integrals(*values)
+
+
+def _contact_integrals(phase_index, load_per_length, tables, parameters, options, scalars,
+                       method="numpy"):
+    """Steps 2-5 reduced over the contact (chunked over the states).
+
+    ``method = "compiled"``: the same reductions by a compiled loop (to round-off; for the
+    replay of long recorded runs).
+    """
+    if method == "compiled":
+        return _contact_integrals_compiled(phase_index, load_per_length, tables, parameters,
+                                           options, scalars)
     n = phase_index.shape[0]
     loaded = load_per_length > 0.0
     w_safe = np.where(loaded, load_per_length, 1.0)
@@ -451,6 +479,7 @@ class _Inputs(NamedTuple):
     phase_index: np.ndarray
     half_backlash: float
     scalars: _Scalars
+    integrals: str = "numpy"  # "numpy" or "compiled" (see _contact_integrals)
 
 
 def _fig5_pass(inputs, load, mesh_force_in, tables, parameters, options):
@@ -463,7 +492,8 @@ def _fig5_pass(inputs, load, mesh_force_in, tables, parameters, options):
     # 1. P → w'
     w = _load_per_length(load, j, tables, options)
     # 2.-5. w' → h_min → λ → s_c, μ → ΔT_fl (per point, reduced over the contact)
-    integrals = _contact_integrals(j, w, tables, parameters, options, inputs.scalars)
+    integrals = _contact_integrals(j, w, tables, parameters, options, inputs.scalars,
+                                   method=inputs.integrals)
     # 6. ΔT_fl → σ1, σ2
     temperature, sigma_1, sigma_2 = _thermal_deformations(integrals.flash_temperature,
                                                           parameters, options)
@@ -600,7 +630,8 @@ def _check_call(phase_index, tables, speed, viscosity, options):
 
 def mesh_state(*, deflection, deflection_rate, phase_index, tables: MeshTables,
                parameters: MeshParameters, options: MeshOptions, speed, viscosity,
-               previous: MeshCoupling | None = None) -> MeshChannels:
+               previous: MeshCoupling | None = None,
+               integrals: str = "numpy") -> MeshChannels:
     """Compose the mesh force and all channels of the Fig. 5 loop for a batch of states.
 
     Parameters
@@ -622,6 +653,10 @@ def mesh_state(*, deflection, deflection_rate, phase_index, tables: MeshTables,
     previous : MeshCoupling, optional
         State of the previous step (``channels.coupling()``): the lagged load and mesh force
         (``lagged``) or the starting point of the iteration (``fixed_point``).
+    integrals : {"numpy", "compiled"}
+        How steps 2-5 are reduced over the contact: NumPy (the reference, default) or the
+        compiled loop of :mod:`gearrotor.kernels.contact_integrals` (the same values to
+        round-off, ~10x faster on large batches; the first call compiles it).
 
     Returns
     -------
@@ -651,7 +686,10 @@ def mesh_state(*, deflection, deflection_rate, phase_index, tables: MeshTables,
         half_backlash=half_backlash(parameters, options),
         scalars=_Scalars(film=(viscosity * speed) ** 0.7, ehl=speed**XU_B6 * nu**XU_B7,
                          log_nu=math.log10(nu), flash=math.sqrt(speed)),
+        integrals=integrals,
     )
+    if integrals not in ("numpy", "compiled"):
+        raise ValueError(f"integrals must be 'numpy' or 'compiled', got {integrals!r}")
     load, f_m = _initial_loop_inputs(inputs, previous, tables, options, n)
     iterations = np.ones(n, dtype=np.int64)
     result = _fig5_pass(inputs, load, f_m, tables, parameters, options)

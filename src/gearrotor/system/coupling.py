@@ -306,7 +306,8 @@ def _side(deflection, gap):
 
 def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
                   tables: MeshTables, parameters: MeshParameters, options: MeshOptions,
-                  speed: float, viscosity: float, hook_state=None) -> MeshChannels:
+                  speed: float, viscosity: float, hook_state=None,
+                  integrals: str = "numpy") -> MeshChannels:
     """All mesh channels of a recorded run, as the tribology hook evaluated them.
 
     Parameters
@@ -322,6 +323,10 @@ def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
         ``hook_state`` of the :class:`~gearrotor.integrate.state.MeshState` of the first
         recorded step: the state the hook reads for the step after it (default the hook's
         initial state, which ``initial_state`` and ``static_equilibrium`` keep).
+    integrals : {"numpy", "compiled"}
+        Passed to :func:`~gearrotor.gearmesh.force.mesh_state`: the NumPy reference
+        (default) or the compiled reduction over the contact (the same values to
+        round-off, several times faster on long records).
 
     Returns
     -------
@@ -364,7 +369,7 @@ def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
         raise ValueError(f"hook_state must have {K.N_STATE} entries (e_T, k, b_eff, c), got "
                          f"shape {state0.shape}")
     kw = dict(tables=tables, parameters=parameters, options=options, speed=speed,
-              viscosity=viscosity)
+              viscosity=viscosity, integrals=integrals)
     b_n = half_backlash(parameters, options)
     always = options.mesh_damping == "always"
     # The step before each step (step 0: itself; the hook reads ``hook_state`` for steps 0
