@@ -144,6 +144,8 @@ def test_main_job_writes_linear_and_bifurcation_results(tmp_path):
     assert 15000 <= out["campbell"]["first_critical_speed_rpm"] <= 15500
     assert out["bifurcation"]["points_done"] == 2
     assert out["bifurcation"]["points_computed"] == 2
+    # With the Lyapunov exponent the stable responses are classified (period unresolved).
+    assert out["bifurcation"]["counts"]["periodic"] == 2
     for name in ("summary.json", "campbell.png", "bode_node1.png",
                  "bifurcation/bifurcation.png", "bifurcation/response.png"):
         assert (tmp_path / name).exists(), name

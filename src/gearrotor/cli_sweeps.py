@@ -389,9 +389,10 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
                          progress: bool = True) -> dict[str, Any]:
     """The bifurcation diagram of the main job (`gearrotor run`), with the default options.
 
-    Serial up-sweep with continuation; an existing store in ``output`` is resumed
-    (nothing recomputed when the configuration is unchanged, a clear error when it
-    changed).
+    Serial up-sweep with continuation and the largest Lyapunov exponent (so that the
+    points are classified: stable periodic or chaotic; without it a 200-mesh-period
+    record classifies nothing); an existing store in ``output`` is resumed (nothing
+    recomputed when the configuration is unchanged, a clear error when it changed).
     """
     from gearrotor.analysis.sweep import SweepAxis
 
@@ -400,7 +401,7 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
         raise UsageError(f"--bifurcation-speeds must start above 0 rpm, got {speeds!r}")
     axis = SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
     return _run(config_path, [axis], torque=None, viscosity=None, transient=300, record=200,
-                steps_per_period=None, section="mesh_period", with_lyapunov=False,
+                steps_per_period=None, section="mesh_period", with_lyapunov=True,
                 continuation="up", output=str(output), as_json=not progress, resume=True,
                 scheduler=None, workers=None, serial=True, timeout=10.0, emit=False)
 
