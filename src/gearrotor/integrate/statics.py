@@ -7,6 +7,9 @@ from gearrotor.integrate.newmark import solve_mesh_step
 from gearrotor.integrate.state import evaluate_hook, initial_state
 from gearrotor.kernels.layout import REGIME_NONE, REGIME_SEPARATED
 
+#: Pass budget of the state-carrying iteration, in units of ``max_iterations``.
+_CARRIED_ITERATIONS = 20
+
 
 def static_equilibrium(problem, *, mean_force=None, phase="mean", step=0, max_iterations=100):
     """Solve K q + (P - k_ref delta) w + P sum_k a_k g_k = f0 with P = k f(delta; b_eff).
@@ -24,7 +27,16 @@ def static_equilibrium(problem, *, mean_force=None, phase="mean", step=0, max_it
     Notes
     -----
     The scalar dead-zone equation is solved exactly (same rule as a Newmark step with
-    zero damping); a P-dependent hook is iterated to |dP| <= 1e-12 |P|. With rigid-body
+    zero damping); a P-dependent hook is iterated to |dP| <= 1e-12 |P|, every pass from
+    the hook's initial state.  Where that does not converge, the iteration is repeated
+    carrying the hook state from pass to pass (phase-averaged for ``phase="mean"``), to
+    |dP| <= 1e-12 |P| and |dΔ| <= 1e-12 max(|Δ|, b): a steady state of the hook's own
+    recursion.  This is needed at light loads, where the thermal thickening e_T exceeds
+    the elastic deflection P/k_m: from the initial state (k_T from the bare-mesh force)
+    the pass jumps between the two sides of the nominal gap and never settles.  The
+    returned state carries the hook's initial state (no history), as ``initial_state``
+    does, or, after the state-carrying iteration, the steady hook state it found (so that
+    its tooth force is the equilibrium's, not the bare-mesh law's).  With rigid-body
     modes (K phi = C phi = 0) the rigid component of the load is removed by the projector
     Pi = I - M Phi_r m_r^-1 Psi_r^T: the rotors accelerate as a rigid body and q is the
     quasi-static elastic response to the balanced load, with no rigid-body displacement.
@@ -58,31 +70,46 @@ def static_equilibrium(problem, *, mean_force=None, phase="mean", step=0, max_it
     q_g = [elastic_solve(g) for g in problem.friction_directions]
     stiffness = float(np.mean(problem.mesh_stiffness[phases]))
     hook_state = problem.coupling.initial_state
-    force, delta = 0.0, float(w @ q_f)
-    coupling = None
-    for _ in range(max_iterations):
-        outputs = [evaluate_hook(problem, force, delta, 0.0, j, hook_state)[0] for j in phases]
-        coupling = np.mean(outputs, axis=0)
-        friction = coupling[3:]
-        solution = solve_mesh_step(
-            float(w @ q_f), 0.0,
-            compliance=float(w @ q_w),
-            friction_compliance=float(sum(
-                a * (w @ qg) for a, qg in zip(friction, q_g, strict=True))),
-            rate_compliance=0.0, friction_rate_compliance=0.0, reference_stiffness=k_ref,
-            stiffness=stiffness * coupling[1], damping=0.0, half_backlash=coupling[0],
-            damping_mode="always", previous_regime=REGIME_SEPARATED,
-        )
-        if solution.regime == REGIME_NONE:
-            raise ValueError("static_equilibrium: the dead-zone equation has no solution "
-                             "(check that mesh_stiffness > 0 and K is positive definite)")
-        converged = abs(solution.tooth_force - force) <= 1e-12 * max(abs(force), 1e-300)
-        force, delta = solution.tooth_force, solution.deflection
-        if converged:
-            break
-    else:
+    gap = max(abs(float(problem.half_backlash)), 1e-300)
+
+    def iterate(carry_state, limit):
+        """(P, Δ, coupling, hook state) of the converged pass, or None after ``limit``."""
+        state = hook_state
+        force, delta = 0.0, float(w @ q_f)
+        for _ in range(limit):
+            calls = [evaluate_hook(problem, force, delta, 0.0, j, state) for j in phases]
+            coupling = np.mean([out for out, _ in calls], axis=0)
+            if carry_state:
+                state = np.mean([new for _, new in calls], axis=0)
+            friction = coupling[3:]
+            solution = solve_mesh_step(
+                float(w @ q_f), 0.0,
+                compliance=float(w @ q_w),
+                friction_compliance=float(sum(
+                    a * (w @ qg) for a, qg in zip(friction, q_g, strict=True))),
+                rate_compliance=0.0, friction_rate_compliance=0.0, reference_stiffness=k_ref,
+                stiffness=stiffness * coupling[1], damping=0.0, half_backlash=coupling[0],
+                damping_mode="always", previous_regime=REGIME_SEPARATED,
+            )
+            if solution.regime == REGIME_NONE:
+                raise ValueError("static_equilibrium: the dead-zone equation has no solution "
+                                 "(check that mesh_stiffness > 0 and K is positive definite)")
+            converged = abs(solution.tooth_force - force) <= 1e-12 * max(abs(force), 1e-300)
+            if carry_state:
+                converged &= abs(solution.deflection - delta) <= 1e-12 * max(abs(delta), gap)
+            force, delta = solution.tooth_force, solution.deflection
+            if converged:
+                return force, delta, coupling, state
+        return None
+
+    found = iterate(False, max_iterations)
+    if found is None:
+        found = iterate(True, _CARRIED_ITERATIONS * max_iterations)
+    if found is None:
         raise ValueError(f"static_equilibrium: the coupling iteration did not converge in "
-                         f"{max_iterations} iterations (P = {force:.6g} N)")
+                         f"{max_iterations} passes from the hook's initial state nor in "
+                         f"{_CARRIED_ITERATIONS * max_iterations} passes carrying its state")
+    force, delta, coupling, hook_state = found
     q = q_f - (force - k_ref * delta) * q_w
     for a, qg in zip(coupling[3:], q_g, strict=True):
         q = q - force * a * qg
