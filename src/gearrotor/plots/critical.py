@@ -39,8 +39,8 @@ def plot_critical_map(ds: xr.Dataset, *, scale: float, y_label: str,
     matplotlib.figure.Figure
         gids: ``critical`` (the curve, bracketed speeds), ``bracket`` (the band
         between the bracket ends), ``never_chaotic`` (markers at the range end on
-        the chaotic side: no chaos anywhere in the range) and ``always_chaotic``
-        (markers at the other end).
+        the chaotic side: no chaos anywhere in the range), ``always_chaotic``
+        (markers at the other end) and ``range`` (dotted lines at the range searched).
     """
     _, speeds, x_label = sweep_x_axis(ds)
     done = np.asarray(ds["done"].values, dtype=bool)
@@ -71,11 +71,21 @@ def plot_critical_map(ds: xr.Dataset, *, scale: float, y_label: str,
             ax.plot(speeds[always], edge_always[always], linestyle="none", marker="x",
                     color="#b2182b", markersize=3, label="chaotic over the range",
                     gid="always_chaotic")
+        tried = np.asarray(ds["evaluated_value"].values, dtype=float)[done] * scale
+        if np.isfinite(tried).any():  # the searched range, so that "no chaos" has a scale
+            for edge in (np.nanmin(tried), np.nanmax(tried)):
+                ax.axhline(edge, color="0.5", linestyle=":", linewidth=0.6, gid="range")
+            ax.set_ylim(*_padded(np.nanmin(tried), np.nanmax(tried)))
         ax.set_xlabel(x_label)
         ax.set_ylabel(y_label)
-        ax.set_title(f"chaos {chaotic_side} the curve", loc="left")
+        ax.set_title(f"chaos {chaotic_side} the curve; dotted: range searched", loc="left")
         ax.legend(loc="best")
     return fig
+
+
+def _padded(low: float, high: float) -> tuple[float, float]:
+    pad = 0.05 * (high - low) if high > low else 0.05 * abs(high) + 1e-12
+    return low - pad, high + pad
 
 
 def plot_sensitivity(rates: dict[str, tuple[np.ndarray, np.ndarray]]) -> Figure:
