@@ -2,13 +2,15 @@
 
 One process, one core (single-threaded BLAS).  Every row integrates the same
 simulated time at the example's operating point (5000 rpm, 5000 N m, 30 cP); the
-compiled kernel is also timed on a long run, where call overhead is negligible.
+compiled kernel is also timed on long runs, where call overhead is negligible: the best of
+``--repeats`` runs is the rate shown (the machines are shared, and interference from other
+processes only ever slows a run down), the range of all runs is printed beside it.
 RK45 is solve_ivp(rtol=1e-6) on the first-order form with the same backlash and
 time-varying stiffness (the harmonic series the tables sample) and the same
 forcing, without tribology.  Ratios are against the NumPy reference and against
 RK45, measured in this process (the machines are shared: compare ratios).
 
-    python bench/integrator.py [--steps-per-period 64] [--long-steps 2000000]
+    python bench/integrator.py [--steps-per-period 64] [--long-steps 2000000] [--repeats 3]
 """
 
 from __future__ import annotations
@@ -29,14 +31,15 @@ from gearrotor.system.model import build_system
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "caes_expander.toml"
 
 
-def kernel_rate(problem, start, *, short_steps, long_steps):
-    """(steps/s of a short run, steps/s of a long run) of the compiled kernel."""
+def kernel_rate(problem, start, *, short_steps, long_steps, repeats):
+    """(prepared, steps/s of a short run, steps/s of each of ``repeats`` long runs)."""
     prepared = prepare(problem)
     integrate(prepared, initial_state=start, n_steps=10)  # load or compile the kernel
     short = integrate(prepared, initial_state=start, n_steps=short_steps)
-    long_run = integrate(prepared, initial_state=start, n_steps=long_steps,
-                         record=Recording(dofs=(0,), every=1000))
-    return prepared, short.steps_per_second, long_run.steps_per_second
+    rates = [integrate(prepared, initial_state=start, n_steps=long_steps,
+                       record=Recording(dofs=(0,), every=1000)).steps_per_second
+             for _ in range(repeats)]
+    return prepared, short.steps_per_second, rates
 
 
 def rk45_rate(problem, start, simulated_time, system, n_phase):
@@ -91,6 +94,8 @@ def main() -> None:
     parser.add_argument("--mesh-periods", type=int, default=4,
                         help="simulated time of the reference and RK45 rows")
     parser.add_argument("--long-steps", type=int, default=2_000_000)
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="long runs of each kernel row (the best is shown)")
     args = parser.parse_args()
     config = load_config(EXAMPLE)
     system = build_system(config)
@@ -104,21 +109,26 @@ def main() -> None:
     for label, gp in (("kernel, tribology + thermal on", tribo),
                       ("kernel, backlash + time-varying stiffness", off)):
         start = static_equilibrium(gp.problem)
-        prepared, short, long_rate = kernel_rate(gp.problem, start, short_steps=steps,
-                                                 long_steps=args.long_steps)
-        rows.append((f"{label} ({prepared.method})", long_rate))
+        prepared, short, rates = kernel_rate(gp.problem, start, short_steps=steps,
+                                             long_steps=args.long_steps,
+                                             repeats=max(args.repeats, 1))
+        rows.append((f"{label} ({prepared.method})", max(rates),
+                     f"{min(rates):.3g}-{max(rates):.3g}"))
     start = static_equilibrium(off.problem)
     reference = integrate(off.problem, initial_state=start, n_steps=steps,
                           method="reference").steps_per_second
-    rows.append(("NumPy reference, backlash + time-varying stiffness", reference))
+    rows.append(("NumPy reference, backlash + time-varying stiffness", reference, ""))
     rk45, elapsed, accepted = rk45_rate(off.problem, start, simulated, system, n_phase)
-    rows.append((f"SciPy solve_ivp RK45 rtol=1e-6 ({accepted} accepted steps)", rk45))
+    rows.append((f"SciPy solve_ivp RK45 rtol=1e-6 ({accepted} accepted steps)", rk45, ""))
     print(f"135-DOF example, {n_phase} steps per mesh period, dt = "
-          f"{off.problem.time_step:.3e} s; kernel rows: {args.long_steps} steps; reference "
-          f"and RK45: {steps} steps ({simulated:.3e} s simulated)")
-    print(f"{'method':62s} {'steps/s':>12s} {'x reference':>12s} {'x RK45':>10s}")
-    for name, rate in rows:
-        print(f"{name:62s} {rate:12.4g} {rate / reference:12.4g} {rate / rk45:10.4g}")
+          f"{off.problem.time_step:.3e} s; kernel rows: best of {max(args.repeats, 1)} runs "
+          f"of {args.long_steps} steps; reference and RK45: {steps} steps "
+          f"({simulated:.3e} s simulated)")
+    print(f"{'method':62s} {'steps/s':>12s} {'x reference':>12s} {'x RK45':>10s} "
+          f"{'range of runs':>16s}")
+    for name, rate, spread in rows:
+        print(f"{name:62s} {rate:12.4g} {rate / reference:12.4g} {rate / rk45:10.4g} "
+              f"{spread:>16s}")
 
 
 if __name__ == "__main__":

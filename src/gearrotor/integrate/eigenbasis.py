@@ -37,6 +37,7 @@ from gearrotor.kernels.modal import (
     MODE_G,
     MODE_W,
     MODE_WV,
+    N_MODE_ROWS,
     ModalModel,
     ModalState,
 )
@@ -222,15 +223,13 @@ def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tabl
     dofs = np.asarray(dofs, dtype=np.int64)
     out_w = weights * (w @ basis.out_q)
     out_wv = weights * (w @ basis.out_v)
-    modes = np.zeros((MODE_G + 2, n_modes))
+    modes = np.zeros((N_MODE_ROWS, n_modes))  # unused friction rows stay zero
     modes[MODE_A], modes[MODE_A + 1] = big_a.real, big_a.imag
     modes[MODE_W], modes[MODE_W + 1] = out_w.real, out_w.imag
     modes[MODE_WV], modes[MODE_WV + 1] = out_wv.real, out_wv.imag
     gains = (big_a + 1.0) * big_b * plan.psi  # (n_in, n_modes): G_0, G_1, ...
-    modes[MODE_G], modes[MODE_G + 1] = gains[0].real, gains[0].imag
-    friction_gains = np.zeros((2 * MAX_FUSED_FRICTION, n_modes))
-    for k in range(n_in - 1):
-        friction_gains[2 * k], friction_gains[2 * k + 1] = gains[1 + k].real, gains[1 + k].imag
+    for m in range(n_in):
+        modes[MODE_G + 2 * m], modes[MODE_G + 2 * m + 1] = gains[m].real, gains[m].imag
     h = problem.time_step
     rigid_out = split.right.T @ w
     rigid_gain = plan.rigid_in @ plan.inputs.T  # (n_r, n_in)
@@ -267,7 +266,7 @@ def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tabl
     return ModalModel(
         ints=ints, reals=reals,
         phase_tables=np.vstack([problem.mesh_stiffness, problem.mesh_damping]),
-        modes=np.ascontiguousarray(modes), friction_gains=friction_gains,
+        modes=modes,
         friction_chi=np.ascontiguousarray(friction_chi),
         rigid_gain=np.ascontiguousarray(rigid_gain.reshape(split.n_rigid, n_in)),
         rigid_out=np.ascontiguousarray(rigid_out),

@@ -272,7 +272,8 @@ def _run_compiled(prepared, state, schedule, record, out, bound, progress, chunk
         if problem.coupling_mode == "fixed_point":
             runner = kernels.modal_fixed_point
         elif problem.n_friction and problem.coupling.function is not no_coupling().function:
-            runner = kernels.modal_lagged_friction
+            runner = (kernels.modal_lagged_friction3 if problem.n_friction <= 3
+                      else kernels.modal_lagged_friction)
         else:  # the "none" hook writes a_k = 0: the friction inputs vanish exactly
             runner = kernels.modal_lagged
     else:

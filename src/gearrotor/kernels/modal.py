@@ -66,17 +66,19 @@ from gearrotor.kernels.layout import (
     STATUS_TIE,
 )
 
-# rows of ModalModel.modes
+# rows of ModalModel.modes: one contiguous table, so that the sweep takes two arrays (the
+# table and zeta) instead of eighteen rows (fewer arguments and runtime alias checks)
 MODE_A = 0  #: re, im of A_i
 MODE_W = 2  #: re, im of the deflection weights (2 for a conjugate pair, 1 for a real mode)
 MODE_WV = 4  #: re, im of the deflection-rate weights
-MODE_G = 6  #: re, im of G_0 (input along w), then G_k for each friction direction
+MODE_G = 6  #: re, im of G_0 (input along w), then G_k at MODE_G + 2 k (zero rows if unused)
 # rows of ModalModel.harmonic_coef / harmonic_mean
 HROW_DEFLECTION = 0
 HROW_RATE = 1
 HROW_RIGID = 2  #: one row per rigid coordinate (its external acceleration input)
 # then one row per recorded displacement, then one per recorded velocity
 MAX_FUSED_FRICTION = 4  #: friction inputs of the fused sweep (more: not supported)
+N_MODE_ROWS = MODE_G + 2 * (1 + MAX_FUSED_FRICTION)
 
 
 class ModalModel(NamedTuple):
@@ -85,8 +87,7 @@ class ModalModel(NamedTuple):
     ints: np.ndarray  #: int64[N_INTS]
     reals: np.ndarray  #: float64[N_REALS]
     phase_tables: np.ndarray  #: float64[2, n_phase]: k_j, c_j
-    modes: np.ndarray  #: float64[8, n_modes]: A, W, WV, G_0 (re, im rows)
-    friction_gains: np.ndarray  #: float64[8, n_modes]: G_1..G_4 re, im (zero padded)
+    modes: np.ndarray  #: float64[N_MODE_ROWS, n_modes]: A, W, WV, G_0..G_4 (re, im rows)
     friction_chi: np.ndarray  #: float64[2, n_friction]: instantaneous delta, rate gains
     rigid_gain: np.ndarray  #: float64[n_rigid, 1 + n_friction]: acceleration per sigma_m
     rigid_out: np.ndarray  #: float64[n_rigid]: w^T phi_r
@@ -131,51 +132,80 @@ class KernelOutput(NamedTuple):
 # - no early exit from the loop or from helpers (it defeats the reference-count pruning);
 # - no call with array arguments on a branch that the compile-time flags do not prune
 #   (its mere presence made a step 5x slower);
-# - the per-mode sweep is one fused pass with fastmath 'reassoc' only.
+# - the per-mode sweep is one fused pass over one table (see the sweeps below).
 
 
-@njit(cache=True, fastmath={"reassoc"})
-def _sweep(a_re, a_im, w_re, w_im, v_re, v_im, g_re, g_im, z_re, z_im, sig0):
-    """zeta <- A zeta + G_0 sigma_0; return Re(W . zeta), Re(WV . zeta).
-
-    'reassoc' lets the two reductions vectorise; it only reorders the sums (no change to
-    NaN/Inf handling, no contraction). Kernel == reference to 1e-9 is tested.
-    """
+# The sweeps (16 multiply-adds per mode with three friction inputs, 137 modes in the
+# example) are compiled with fastmath 'reassoc' and 'contract' only: 'reassoc' lets the two
+# reductions vectorise (it only reorders the sums), 'contract' fuses a * b + c into one FMA
+# (one rounding instead of two; ~30 instead of ~16 operations per mode without it).
+# Neither changes the handling of NaN/Inf or signed zeros; the results are deterministic
+# for a given machine and differ from the plain order of operations by round-off only
+# (kernel == reference to 1e-9 is tested, tests/test_kernel_fast_paths.py). One function
+# per number of inputs: the row count is a compile-time constant (zero rows for unused
+# inputs cost ~20 % per input; an inner loop over the inputs does not vectorise). Measured
+# on the example (numba 0.68, AVX2 code): the three-input sweep of one table ~1.5x faster
+# than the former four-input sweep of eighteen row arrays without 'contract'.
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _sweep(modes, zeta, sig0):
+    """zeta <- A zeta + G_0 sigma_0; return Re(W . zeta), Re(WV . zeta) of the new zeta."""
     dsum = 0.0
     vsum = 0.0
-    for i in range(z_re.shape[0]):
-        zr = z_re[i]
-        zi = z_im[i]
-        nr = a_re[i] * zr - a_im[i] * zi + g_re[i] * sig0
-        ni = a_re[i] * zi + a_im[i] * zr + g_im[i] * sig0
-        z_re[i] = nr
-        z_im[i] = ni
-        dsum += w_re[i] * nr - w_im[i] * ni
-        vsum += v_re[i] * nr - v_im[i] * ni
+    for i in range(zeta.shape[1]):
+        zr = zeta[0, i]
+        zi = zeta[1, i]
+        nr = modes[MODE_A, i] * zr - modes[MODE_A + 1, i] * zi + modes[MODE_G, i] * sig0
+        ni = modes[MODE_A, i] * zi + modes[MODE_A + 1, i] * zr + modes[MODE_G + 1, i] * sig0
+        zeta[0, i] = nr
+        zeta[1, i] = ni
+        dsum += modes[MODE_W, i] * nr - modes[MODE_W + 1, i] * ni
+        vsum += modes[MODE_WV, i] * nr - modes[MODE_WV + 1, i] * ni
     return dsum, vsum
 
 
-@njit(cache=True, fastmath={"reassoc"})
-def _sweep_friction(a_re, a_im, w_re, w_im, v_re, v_im, g_re, g_im, f1_re, f1_im, f2_re,
-                    f2_im, f3_re, f3_im, f4_re, f4_im, z_re, z_im, sig0, s1, s2, s3, s4):
-    """As :func:`_sweep` plus four friction inputs s_k along G_k = fk_re + i fk_im.
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _sweep_friction3(modes, zeta, sig0, s1, s2, s3):
+    """As :func:`_sweep` plus up to three friction inputs s_k along G_k (rows MODE_G + 2k).
 
-    Unused inputs are zero rows with s_k = 0: one fused pass vectorises, an inner loop over
-    k does not.
+    The gear-rotor models have exactly three friction directions (translation, pinion and
+    wheel torsion); fewer use this pass with zero rows and s_k = 0.
     """
     dsum = 0.0
     vsum = 0.0
-    for i in range(z_re.shape[0]):
-        zr = z_re[i]
-        zi = z_im[i]
-        nr = (a_re[i] * zr - a_im[i] * zi + g_re[i] * sig0 + f1_re[i] * s1 + f2_re[i] * s2
-              + f3_re[i] * s3 + f4_re[i] * s4)
-        ni = (a_re[i] * zi + a_im[i] * zr + g_im[i] * sig0 + f1_im[i] * s1 + f2_im[i] * s2
-              + f3_im[i] * s3 + f4_im[i] * s4)
-        z_re[i] = nr
-        z_im[i] = ni
-        dsum += w_re[i] * nr - w_im[i] * ni
-        vsum += v_re[i] * nr - v_im[i] * ni
+    for i in range(zeta.shape[1]):
+        zr = zeta[0, i]
+        zi = zeta[1, i]
+        nr = (modes[MODE_A, i] * zr - modes[MODE_A + 1, i] * zi + modes[MODE_G, i] * sig0
+              + modes[MODE_G + 2, i] * s1 + modes[MODE_G + 4, i] * s2
+              + modes[MODE_G + 6, i] * s3)
+        ni = (modes[MODE_A, i] * zi + modes[MODE_A + 1, i] * zr + modes[MODE_G + 1, i] * sig0
+              + modes[MODE_G + 3, i] * s1 + modes[MODE_G + 5, i] * s2
+              + modes[MODE_G + 7, i] * s3)
+        zeta[0, i] = nr
+        zeta[1, i] = ni
+        dsum += modes[MODE_W, i] * nr - modes[MODE_W + 1, i] * ni
+        vsum += modes[MODE_WV, i] * nr - modes[MODE_WV + 1, i] * ni
+    return dsum, vsum
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _sweep_friction4(modes, zeta, sig0, s1, s2, s3, s4):
+    """As :func:`_sweep_friction3` with a fourth friction input (MAX_FUSED_FRICTION)."""
+    dsum = 0.0
+    vsum = 0.0
+    for i in range(zeta.shape[1]):
+        zr = zeta[0, i]
+        zi = zeta[1, i]
+        nr = (modes[MODE_A, i] * zr - modes[MODE_A + 1, i] * zi + modes[MODE_G, i] * sig0
+              + modes[MODE_G + 2, i] * s1 + modes[MODE_G + 4, i] * s2
+              + modes[MODE_G + 6, i] * s3 + modes[MODE_G + 8, i] * s4)
+        ni = (modes[MODE_A, i] * zi + modes[MODE_A + 1, i] * zr + modes[MODE_G + 1, i] * sig0
+              + modes[MODE_G + 3, i] * s1 + modes[MODE_G + 5, i] * s2
+              + modes[MODE_G + 7, i] * s3 + modes[MODE_G + 9, i] * s4)
+        zeta[0, i] = nr
+        zeta[1, i] = ni
+        dsum += modes[MODE_W, i] * nr - modes[MODE_W + 1, i] * ni
+        vsum += modes[MODE_WV, i] * nr - modes[MODE_WV + 1, i] * ni
     return dsum, vsum
 
 
@@ -261,15 +291,16 @@ def _nonlinear_inputs(scalars, k_ref, sigma_friction, n_friction):
 
 
 @njit(cache=True, inline="always")
-def _run_body(hook, model, state, out, n_steps, record_start, with_friction, fixed_point):
+def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, fixed_point):
     """Advance ``state`` by ``n_steps`` Newmark steps; status in ``out.status``.
 
-    ``with_friction`` and ``fixed_point`` are compile-time constants of the wrappers.
+    ``friction_inputs`` (0, 3 or MAX_FUSED_FRICTION: the friction inputs the sweep carries,
+    at least the problem's n_friction) and ``fixed_point`` are compile-time constants of
+    the wrappers.
     """
     ints = model.ints
     reals = model.reals
     modes = model.modes
-    friction_gains = model.friction_gains
     phase_tables = model.phase_tables
     friction_chi = model.friction_chi
     rigid_gain = model.rigid_gain
@@ -284,25 +315,7 @@ def _run_body(hook, model, state, out, n_steps, record_start, with_friction, fix
     record_modes = model.record_modes
     record_chi = model.record_chi
     record_rigid = model.record_rigid
-    a_re = modes[MODE_A]
-    a_im = modes[MODE_A + 1]
-    w_re = modes[MODE_W]
-    w_im = modes[MODE_W + 1]
-    v_re = modes[MODE_WV]
-    v_im = modes[MODE_WV + 1]
-    g_re = modes[MODE_G]
-    g_im = modes[MODE_G + 1]
-    f1_re = friction_gains[0]
-    f1_im = friction_gains[1]
-    f2_re = friction_gains[2]
-    f2_im = friction_gains[3]
-    f3_re = friction_gains[4]
-    f3_im = friction_gains[5]
-    f4_re = friction_gains[6]
-    f4_im = friction_gains[7]
     zeta = state.zeta
-    z_re = zeta[0]
-    z_im = zeta[1]
     rigid = state.rigid
     sc = state.scalars
     counters = state.counters
@@ -359,14 +372,15 @@ def _run_body(hook, model, state, out, n_steps, record_start, with_friction, fix
         hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
              nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
         # linear part: one pass over the modes, driven by the inputs of step n
-        if with_friction:
-            dsum, vsum = _sweep_friction(
-                a_re, a_im, w_re, w_im, v_re, v_im, g_re, g_im, f1_re, f1_im, f2_re, f2_im,
-                f3_re, f3_im, f4_re, f4_im, z_re, z_im, sig0, sigma_friction[0],
-                sigma_friction[1], sigma_friction[2], sigma_friction[3])
+        if friction_inputs == 0:
+            dsum, vsum = _sweep(modes, zeta, sig0)
+        elif friction_inputs == 3:
+            dsum, vsum = _sweep_friction3(modes, zeta, sig0, sigma_friction[0],
+                                          sigma_friction[1], sigma_friction[2])
         else:
-            dsum, vsum = _sweep(a_re, a_im, w_re, w_im, v_re, v_im, g_re, g_im, z_re, z_im,
-                                sig0)
+            dsum, vsum = _sweep_friction4(modes, zeta, sig0, sigma_friction[0],
+                                          sigma_friction[1], sigma_friction[2],
+                                          sigma_friction[3])
         step_counters(counters, harmonic_index)
         dstar = dsum + harmonic_sum(HROW_DEFLECTION, harmonic_mean, harmonic_coef,
                                     harmonic_index, harmonic_table, counters)
@@ -448,16 +462,22 @@ def _run_body(hook, model, state, out, n_steps, record_start, with_friction, fix
 @njit
 def run_modal_lagged(hook, model, state, out, n_steps, record_start):
     """Modal kernel: lagged coupling, no friction inputs."""
-    _run_body(hook, model, state, out, n_steps, record_start, False, False)
+    _run_body(hook, model, state, out, n_steps, record_start, 0, False)
+
+
+@njit
+def run_modal_lagged_friction3(hook, model, state, out, n_steps, record_start):
+    """Modal kernel: lagged coupling with up to three friction inputs."""
+    _run_body(hook, model, state, out, n_steps, record_start, 3, False)
 
 
 @njit
 def run_modal_lagged_friction(hook, model, state, out, n_steps, record_start):
     """Modal kernel: lagged coupling with up to four friction inputs."""
-    _run_body(hook, model, state, out, n_steps, record_start, True, False)
+    _run_body(hook, model, state, out, n_steps, record_start, MAX_FUSED_FRICTION, False)
 
 
 @njit
 def run_modal_fixed_point(hook, model, state, out, n_steps, record_start):
     """Modal kernel: fixed-point coupling (with or without friction inputs)."""
-    _run_body(hook, model, state, out, n_steps, record_start, True, True)
+    _run_body(hook, model, state, out, n_steps, record_start, MAX_FUSED_FRICTION, True)
