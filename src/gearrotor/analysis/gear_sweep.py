@@ -131,11 +131,11 @@ class GearSweepOptions:
         ``(lyapunov_intervals + lyapunov_discard) * lyapunov_interval_periods``
         mesh periods, roughly doubling the cost of a point.
     lyapunov_intervals, lyapunov_discard, lyapunov_interval_periods : int
-        See ``with_lyapunov`` [-]. Defaults 20, 2 and 10 (220 mesh periods, as
-        many as the default transient + record need to settle and show a trend;
-        renormalising every 10 mesh periods rather than every one keeps the
-        separation in its linear range, e^(λ 10 T_m) stays within 1e-3 .. 1e3 for
-        |λ T_c| < 2600, and makes 44 short runs instead of 440).
+        See ``with_lyapunov`` [-]. Defaults 10, 1 and 20 (220 mesh periods, as
+        many as the default record; renormalising every 20 mesh periods rather
+        than every one keeps the separation in its linear range, e^(λ 20 T_m)
+        stays within 1e-3 .. 1e3 for |λ T_c| < 1300, and makes 22 short runs
+        instead of 440: the runs' set-up, not their steps, dominated the cost).
     tolerance : float
         Relative tolerance of the period detection of the classifier [-]
         (see :func:`gearrotor.analysis.classify.classify_response`). Default 1e-6.
@@ -148,9 +148,9 @@ class GearSweepOptions:
     record: int = 200
     section: str = "mesh_period"
     with_lyapunov: bool = False
-    lyapunov_intervals: int = 20
-    lyapunov_discard: int = 2
-    lyapunov_interval_periods: int = 10
+    lyapunov_intervals: int = 10
+    lyapunov_discard: int = 1
+    lyapunov_interval_periods: int = 20
     tolerance: float = 1e-6
     method: str = "kernel"
 
@@ -201,7 +201,7 @@ def code_version(options: GearSweepOptions) -> str:
     """:data:`CODE_VERSION` with the options, for ``run_sweep(code_version=...)``.
 
     >>> code_version(GearSweepOptions(steps_per_mesh_period=64)).split(";")[:3]
-    ['gear_sweep-4', 'lyapunov_discard=2', 'lyapunov_interval_periods=10']
+    ['gear_sweep-4', 'lyapunov_discard=1', 'lyapunov_interval_periods=20']
     """
     fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()))
     return f"{CODE_VERSION};{fields}"

@@ -7,7 +7,10 @@ Layout (docs/sweeps.md has the full description)::
                              schema (JSON text), code_version, sweep_hash, ...
       <axis name>            one coordinate per axis [SI], attrs units, config_path
       direction              "up"/"down" (continuation plans only)
-      <result variable>      (direction?, axes..., result dims...) NaN / -1 / False
+      <result variable>      (direction?, axes..., result dims...) NaN / -1 / False,
+                             for the variables with result dimensions
+      _scalars_<dtype>       (direction?, axes..., k): the k scalar variables of
+                             one dtype, packed (open_sweep splits them by name)
       state                  (direction?, axes..., state_component) final states
       done                   (direction?, axes...) True once a point is written
       runs/                  a group whose attrs hold the run history (times,
@@ -15,8 +18,8 @@ Layout (docs/sweeps.md has the full description)::
                              therefore identical however the sweep ran
 
 Arrays are preallocated (chunks not yet written read as the fill value).  A
-point is written by :meth:`SweepStore.write_point`: every variable's slice,
-then its state, then ``done`` last, each a chunk file replaced atomically by
+point is written by :meth:`SweepStore.write_point`: every array's slice and
+its state (concurrently), then ``done`` last, each a chunk file replaced atomically by
 Zarr's LocalStore (write to a temporary file, rename), so a process killed at
 any moment leaves each point either done with all its values or not done.
 Chunks hold one point along every grid dimension except the innermost
@@ -30,6 +33,7 @@ killed process on the same host is taken over.
 
 from __future__ import annotations
 
+import asyncio
 import difflib
 import hashlib
 import json
@@ -42,6 +46,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 import zarr
+from zarr.core.sync import sync
 
 from gearrotor import __version__
 from gearrotor.analysis.sweep import ResultSchema, SweepError, SweepPlan
@@ -49,7 +54,9 @@ from gearrotor.analysis.sweep import ResultSchema, SweepError, SweepPlan
 __all__ = ["STORE_FORMAT", "SweepStore", "open_store", "open_sweep", "run_history",
            "sweep_fingerprint"]
 
-STORE_FORMAT = 1
+STORE_FORMAT = 2
+#: Prefix of the arrays that pack the scalar variables of one dtype (see _packing).
+_PACKED = "_scalars_"
 _CHUNK_ALONG = 64
 _LOCK = "writer.lock"
 
@@ -121,6 +128,29 @@ def _short(value: Any) -> str:
     return text if len(text) <= 160 else text[:157] + "..."
 
 
+def _packing(schema: ResultSchema) -> dict[str, list]:
+    """Packed array name -> the scalar variables it holds, one array per dtype.
+
+    A point's scalars (tens of them for the gear-rotor) are written as one slice of one
+    array per dtype instead of one array each: a Zarr write costs ~1 ms of the client's
+    CPU whatever its size, and the client shares the cores with the workers.
+    :func:`open_sweep` splits them back into named variables.
+    """
+    packed: dict[str, list] = {}
+    for v in schema.variables:
+        if v.shape == ():
+            packed.setdefault(_PACKED + v.dtype, []).append(v)
+    return packed
+
+
+def _variable_attrs(v) -> dict[str, Any]:
+    attrs: dict[str, Any] = {"units": v.unit, "long_name": v.description or v.name}
+    if v.labels:
+        attrs |= {"flag_values": list(range(len(v.labels))),
+                  "flag_meanings": " ".join(v.labels)}
+    return attrs
+
+
 def _chunks(plan: SweepPlan, extra: tuple[int, ...]) -> tuple[int, ...]:
     grid = [1] * len(plan.shape)
     inner = (plan.names.index(plan.continuation_axis) if plan.mode == "continuation"
@@ -142,7 +172,10 @@ class SweepStore:
     def __init__(self, path: Path, plan: SweepPlan, schema: ResultSchema,
                  group: zarr.Group) -> None:
         self.path, self.plan, self.schema, self._group = path, plan, schema, group
-        self._arrays = {name: group[name] for name in (*schema.names, "done")}
+        self._packed = {name: [v.name for v in members]
+                        for name, members in _packing(schema).items()}
+        single = [v.name for v in schema.variables if v.shape != ()]
+        self._arrays = {name: group[name] for name in (*single, *self._packed, "done")}
         if schema.state_size:
             self._arrays["state"] = group["state"]
         self._runs = group["runs"]
@@ -205,12 +238,20 @@ class SweepStore:
         ``values`` and ``state`` as returned by :meth:`ResultSchema.normalise`.
         Each write replaces whole chunk files atomically and ``done`` comes
         last, so a kill in between leaves the point not done (computed again
-        on resume).
+        on resume).  The variables and the state are written concurrently
+        (Zarr's asynchronous API, one round trip of its event loop): a third of
+        the CPU time of one synchronous write per array, which matters because
+        the client shares the cores with the workers.
         """
-        for name in self.schema.names:
-            self._arrays[name][index] = values[name]
+        writes = [self._arrays[v.name].async_array.setitem(index, values[v.name])
+                  for v in self.schema.variables if v.shape != ()]
+        for name, members in self._packed.items():
+            array = self._arrays[name]
+            packed = np.array([values[m] for m in members], dtype=array.dtype)
+            writes.append(array.async_array.setitem(index, packed))
         if self.schema.state_size:
-            self._arrays["state"][index] = state
+            writes.append(self._arrays["state"].async_array.setitem(index, state))
+        sync(_gather(writes))  # the variables and the state at once (one event-loop trip)
         self._arrays["done"][index] = True
 
     # -- run history (timing: kept out of the dataset)
@@ -222,6 +263,10 @@ class SweepStore:
         else:
             history.append(dict(entry))
         self._runs.attrs["history"] = history
+
+
+async def _gather(coroutines):
+    await asyncio.gather(*coroutines)
 
 
 def _alive(pid: int) -> bool:
@@ -259,13 +304,20 @@ def _create(path: Path, plan: SweepPlan, schema: ResultSchema, config_text: str,
                                  attributes={"long_name": "continuation direction"})
         arr[...] = np.array(plan.directions)
     for v in schema.variables:
-        var_attrs: dict[str, Any] = {"units": v.unit, "long_name": v.description or v.name}
-        if v.labels:
-            var_attrs |= {"flag_values": list(range(len(v.labels))),
-                          "flag_meanings": " ".join(v.labels)}
+        if v.shape == ():
+            continue
         group.create_array(v.name, shape=plan.shape + v.shape, chunks=_chunks(plan, v.shape),
                            dtype=v.dtype, fill_value=v.fill_value,
-                           dimension_names=[*plan.dims, *v.dims], attributes=var_attrs)
+                           dimension_names=[*plan.dims, *v.dims], attributes=_variable_attrs(v))
+    for name, members in _packing(schema).items():
+        n = len(members)
+        group.create_array(
+            name, shape=(*plan.shape, n), chunks=_chunks(plan, (n,)), dtype=members[0].dtype,
+            fill_value=members[0].fill_value, dimension_names=[*plan.dims, name + "_index"],
+            attributes={"long_name": "scalar results of one dtype, packed (open_sweep "
+                                     "splits them)",
+                        "packed_variables": [{"name": v.name, **_variable_attrs(v)}
+                                             for v in members]})
     if schema.state_size:
         group.create_array("state", shape=(*plan.shape, schema.state_size),
                            chunks=_chunks(plan, (schema.state_size,)), dtype="float64",
@@ -358,8 +410,18 @@ def open_sweep(path: str | Path) -> xr.Dataset:
     except (FileNotFoundError, ValueError, KeyError, zarr.errors.BaseZarrError) as err:
         raise SweepError(f"cannot open the sweep store {path}: {err}") from None
     if ds.attrs.get("sweep_format") != STORE_FORMAT:
-        raise SweepError(f"{path} is not a gearrotor sweep store (no sweep_format "
-                         f"{STORE_FORMAT} attribute)")
+        raise SweepError(f"{path} is not a gearrotor sweep store of format {STORE_FORMAT} "
+                         f"(sweep_format = {ds.attrs.get('sweep_format')!r}; a store written "
+                         "by another gearrotor version must be computed again)")
+    for name in [n for n in ds.data_vars if str(n).startswith(_PACKED)]:
+        packed = ds[name]
+        index = packed.dims[-1]
+        for i, meta in enumerate(packed.attrs["packed_variables"]):
+            attrs = {k: v for k, v in meta.items() if k != "name"}
+            variable = packed.isel({index: i}, drop=True)
+            variable.attrs = attrs
+            ds[meta["name"]] = variable
+        ds = ds.drop_vars(name)
     return ds
 
 
