@@ -21,7 +21,7 @@ def _run(*args: str):
 def _json(*args: str) -> dict:
     result = _run(*args, "--json")
     assert result.exit_code == 0, result.output
-    return json.loads(result.output)
+    return json.loads(result.stdout)  # notes go to stderr
 
 
 def test_check_json_matches_model_geometry():
@@ -151,3 +151,7 @@ def test_main_job_writes_linear_and_bifurcation_results(tmp_path):
         assert (tmp_path / name).exists(), name
     again = _json(*args)
     assert again["bifurcation"]["points_computed"] == 0
+    # Another grid: the old store is kept aside (not overwritten), the new one computed.
+    other = _json("run", EXAMPLE, "-o", str(tmp_path), "--bifurcation-speeds", "5000:7000:2")
+    assert other["bifurcation"]["points_computed"] == 2
+    assert (tmp_path / "bifurcation" / "sweep.zarr.stale-1").is_dir()

@@ -392,18 +392,37 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
     Serial up-sweep with continuation and the largest Lyapunov exponent (so that the
     points are classified: stable periodic or chaotic; without it a 200-mesh-period
     record classifies nothing); an existing store in ``output`` is resumed (nothing
-    recomputed when the configuration is unchanged, a clear error when it changed).
+    recomputed when the configuration is unchanged).  A store of another sweep (the
+    configuration, the grid or the code changed since) is not overwritten: it is
+    renamed ``sweep.zarr.stale-N`` (said on stderr) and the diagram computed again.
     """
-    from gearrotor.analysis.sweep import SweepAxis
+    from gearrotor.analysis.sweep import SweepAxis, SweepError
 
     grid = parse_speed_grid(speeds, option="--bifurcation-speeds")
     if grid[0] <= 0:
         raise UsageError(f"--bifurcation-speeds must start above 0 rpm, got {speeds!r}")
     axis = SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
-    return _run(config_path, [axis], torque=None, viscosity=None, transient=300, record=200,
-                steps_per_period=None, section="mesh_period", with_lyapunov=True,
-                continuation="up", output=str(output), as_json=not progress, resume=True,
-                scheduler=None, workers=None, serial=True, timeout=10.0, emit=False)
+
+    def run() -> dict[str, Any]:
+        return _run(config_path, [axis], torque=None, viscosity=None, transient=300,
+                    record=200, steps_per_period=None, section="mesh_period",
+                    with_lyapunov=True, continuation="up", output=str(output),
+                    as_json=not progress, resume=True, scheduler=None, workers=None,
+                    serial=True, timeout=10.0, emit=False)
+
+    try:
+        return run()
+    except SweepError as err:
+        store = Path(output) / STORE_NAME
+        if not store.exists() or "is being written by another run" in str(err):
+            raise
+        n = 1
+        while store.with_name(f"{STORE_NAME}.stale-{n}").exists():
+            n += 1
+        stale = store.rename(store.with_name(f"{STORE_NAME}.stale-{n}"))
+        click.echo(f"note: {store} holds another sweep ({err}); kept as {stale}, computing "
+                   "the diagram again", err=True)
+        return run()
 
 
 import gearrotor.cli_maps  # noqa: E402,F401  (registers the operating-map commands on main)
