@@ -155,7 +155,8 @@ def main() -> None:
             lines.append(f"| {sharing} | {kind} | {min(mu):.3f} - {max(mu):.3f} | "
                          f"{flash[0]:.0f}, {flash[peak]:.0f} at {s['speeds_rpm'][peak]:.0f} rpm, "
                          f"{flash[-1]:.0f} |")
-    lines += ["", f"Wall time of this invocation {time.perf_counter() - started:.0f} s "
+    lines += ["", f"Wall time of this invocation {time.perf_counter() - started:.0f} s with "
+              f"{args.workers} workers "
               "(stores already complete are only read).", END]
     text = "\n".join(lines)
     print(text)
