@@ -20,6 +20,7 @@ from click.testing import CliRunner
 import gearrotor.cli_sweeps  # noqa: F401 - registers the commands on main
 from gearrotor.analysis import gear_sweep
 from gearrotor.analysis.gear_sweep import (
+    ALL_CHANNELS,
     CHANNELS,
     LABELS,
     GearSweepOptions,
@@ -91,8 +92,11 @@ def test_point_function_shapes_and_continuation_state():
     assert values["poincare_pinion_y"].shape == (10,)
     assert state.shape == (schema.state_size,)
     assert state[-1] == 30 * 32  # 30 mesh periods from step 0
-    for name in CHANNELS:
-        assert values[f"{name}_min"] <= values[f"{name}_mean"] <= values[f"{name}_max"]
+    assert set(CHANNELS) < set(ALL_CHANNELS)
+    assert {"contact_temperature", "thermal_stiffness", "asperity_load_share",
+            "film_thickness_pitch", "effective_half_backlash"} < set(ALL_CHANNELS)
+    for name in ALL_CHANNELS:
+        assert values[f"{name}_min"] <= values[f"{name}_mean"] <= values[f"{name}_max"], name
     again, state2 = point(config, {}, state)
     assert state2[-1] == 2 * 30 * 32
     # deterministic: the same inputs give the same bits
@@ -254,3 +258,19 @@ def test_compare_friction_constant_mu_scales_flash_temperature(tmp_path):
     assert (tmp_path / "compare_friction.png").exists()
     assert (tmp_path / "lubrication" / "sweep.zarr").exists()
     assert (tmp_path / "constant" / "sweep.zarr").exists()
+
+
+def test_lengths_in_pinion_revolutions(tmp_path):
+    """--transient/--record accept pinion revolutions: 2rev = 2 z1 = 58 mesh periods."""
+    result = _invoke("bifurcation", EXAMPLE, "--speeds", "5000:6000:2", "--transient", "1rev",
+                     "--record", "2rev", "--section", "pinion_revolution",
+                     "--steps-per-period", "32", "--continuation", "off", "-o", str(tmp_path),
+                     "--serial", "--json")
+    assert result.exit_code == 0, result.output
+    summary = json.loads(result.stdout)
+    assert "record=58;" in summary["code_version"] and "transient=29;" in summary["code_version"]
+    ds = open_sweep(tmp_path / "sweep.zarr")
+    assert ds.sizes["section_sample"] == 2
+    bad = _invoke("bifurcation", EXAMPLE, "--speeds", "5000:6000:2", "--record", "2 laps",
+                  "-o", str(tmp_path / "bad"), "--serial")
+    assert bad.exit_code == 2 and "pinion revolutions" in bad.output

@@ -39,6 +39,7 @@ from gearrotor.cli_sweeps import (
     _run_options,
     _runs,
     _sweep_errors,
+    mesh_periods,
 )
 
 __all__ = ["critical_torque", "critical_viscosity", "sensitivity"]
@@ -127,8 +128,11 @@ def _run_critical(config_path: str, speeds: str, *, parameter: str, unit: str, l
     cfg = _base_config(config_path, overrides.pop("torque", None),
                        overrides.pop("viscosity", None), overrides)
     steps = cfg.solver.steps_per_mesh_period if steps_per_period is None else steps_per_period
-    point = gear_sweep.GearSweepOptions(steps_per_mesh_period=steps, transient=transient,
-                                        record=record, section=section, with_lyapunov=True)
+    z1 = cfg.gear.pinion.teeth
+    point = gear_sweep.GearSweepOptions(steps_per_mesh_period=steps,
+                                        transient=mesh_periods(transient, z1),
+                                        record=mesh_periods(record, z1), section=section,
+                                        with_lyapunov=True)
     options = critical.CriticalOptions(parameter=parameter, low=low, high=high,
                                        chaotic_side=chaotic_side, point=point,
                                        relative_tolerance=tolerance, unit=unit)

@@ -58,6 +58,42 @@ def _sweep_errors(func: Callable) -> Callable:
     return wrapper
 
 
+class Periods(click.ParamType):
+    """A run length: ``N`` mesh periods, or ``N rev`` (``Nrev``) pinion revolutions.
+
+    Converted to ``("mesh", N)`` or ``("rev", N)``; :func:`mesh_periods` turns it into
+    mesh periods with the pinion's tooth count (one revolution = z1 mesh periods).
+    """
+
+    name = "periods"
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, tuple):
+            return value
+        text = str(value).strip().lower()
+        unit = "mesh"
+        for suffix in ("revolutions", "revs", "rev"):
+            if text.endswith(suffix):
+                text, unit = text[: -len(suffix)].strip(), "rev"
+                break
+        try:
+            count = int(text)
+        except ValueError:
+            self.fail(f"{value!r}: give a whole number of mesh periods (e.g. 300) or of pinion "
+                      "revolutions (e.g. 258rev)", param, ctx)
+        if count < 0:
+            self.fail(f"{value!r}: must be >= 0", param, ctx)
+        return unit, count
+
+
+def mesh_periods(length, teeth_pinion: int) -> int:
+    """Mesh periods of a :class:`Periods` value (or a plain count of mesh periods)."""
+    if isinstance(length, tuple):
+        unit, count = length
+        return count * teeth_pinion if unit == "rev" else count
+    return int(length)
+
+
 def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity: bool = True,
                  lyapunov: bool = True, continuation: bool = True) -> Callable:
     """Add the options of the sweep commands: the per-point run, the output, the executor.
@@ -78,10 +114,12 @@ def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity
         options.append(click.option("--viscosity", type=float, default=None,
                                     help="Oil viscosity [cP] (default: configuration)."))
     options += [
-        click.option("--transient", type=int, default=300, show_default=True,
-                     help="Mesh periods run before recording, per point."),
-        click.option("--record", type=int, default=200, show_default=True,
-                     help="Mesh periods recorded per point."),
+        click.option("--transient", type=Periods(), default="300", show_default=True,
+                     help="Run before recording, per point: mesh periods, or pinion "
+                          "revolutions with 'rev' (e.g. 100rev)."),
+        click.option("--record", type=Periods(), default="200", show_default=True,
+                     help="Recorded per point: mesh periods, or pinion revolutions with "
+                          "'rev' (e.g. 258rev = 2 T_c for a 29/129 pair)."),
         click.option("--steps-per-period", "steps_per_period", type=int, default=None,
                      help="Time steps per mesh period (default: solver.steps_per_mesh_period)."),
         click.option("--section", type=click.Choice(["mesh_period", "pinion_revolution",
@@ -223,8 +261,10 @@ def _run(config_path: str, axes: Sequence, *, torque, viscosity, transient, reco
     executor = _executor(serial, scheduler)
     cfg = _base_config(config_path, torque, viscosity, overrides)
     steps = cfg.solver.steps_per_mesh_period if steps_per_period is None else steps_per_period
+    z1 = cfg.gear.pinion.teeth
     options = gear_sweep.GearSweepOptions(
-        steps_per_mesh_period=steps, transient=transient, record=record, section=section,
+        steps_per_mesh_period=steps, transient=mesh_periods(transient, z1),
+        record=mesh_periods(record, z1), section=section,
         with_lyapunov=with_lyapunov)
     if continuation == "off":
         plan = SweepPlan(tuple(axes))

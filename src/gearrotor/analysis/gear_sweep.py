@@ -11,8 +11,8 @@ It runs ``transient`` + ``record`` mesh periods of the gear-rotor of ``config``
 :func:`gearrotor.parallel.executor.run_sweep`; ``coords`` is only used in
 messages), and reduces the recorded window to a fixed-shape result: the
 Poincaré samples of the pinion y displacement and of the mesh deflection, the
-min/mean/max of the seven channels of the paper's Fig. 7, the 0-1 test K, the
-optional largest Lyapunov exponent and the classification of
+min/mean/max of every mesh channel (the seven of the paper's Fig. 7 first), the
+0-1 test K, the optional largest Lyapunov exponent and the classification of
 :func:`gearrotor.analysis.classify.classify_response`.
 
 The options are a frozen :class:`GearSweepOptions`, bound with
@@ -66,6 +66,7 @@ from gearrotor.analysis.simulate import (
     run_problem,
 )
 from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError
+from gearrotor.gearmesh.force import CHANNEL_UNITS
 from gearrotor.integrate import SimulationError, prepare, static_equilibrium
 from gearrotor.integrate.engine import make_advance
 from gearrotor.integrate.state import state_from_vector, state_layout
@@ -74,6 +75,7 @@ from gearrotor.system.model import GearRotorSystem, build_system
 from gearrotor.tribology.friction import XuExtrapolationWarning
 
 __all__ = [
+    "ALL_CHANNELS",
     "CHANNELS",
     "CODE_VERSION",
     "LABELS",
@@ -87,12 +89,12 @@ __all__ = [
 ]
 
 #: Version of the point function; part of every sweep's identity (see code_version).
-CODE_VERSION = "gear_sweep-4"
+CODE_VERSION = "gear_sweep-5"
 
 #: Classification codes of the ``classification`` variable (index = code).
 LABELS = ("periodic", "quasi-periodic", "chaotic", "undetermined", "diverged")
 
-#: The seven channels of the paper's Fig. 7 and their SI units.
+#: The seven channels of the paper's Fig. 7 and their SI units (the response panels).
 CHANNELS: dict[str, str] = {
     "film_thickness": "m",
     "mesh_force": "N",
@@ -102,6 +104,14 @@ CHANNELS: dict[str, str] = {
     "flash_temperature": "K",
     "thermal_force": "N",
 }
+
+#: Every numeric mesh channel (``gearrotor.gearmesh.force.CHANNEL_UNITS``) whose
+#: min/mean/max a point stores: the seven of Fig. 7 first, then the others; the flags
+#: ``in_contact``/``contact_side`` are summarised by ``contact_fraction``, and the
+#: iteration count is not a physical quantity.
+ALL_CHANNELS: dict[str, str] = CHANNELS | {
+    name: unit for name, unit in CHANNEL_UNITS.items()
+    if name not in CHANNELS and name not in ("in_contact", "contact_side", "iterations")}
 
 _METHODS = ("kernel", "reference")
 
@@ -201,7 +211,7 @@ def code_version(options: GearSweepOptions) -> str:
     """:data:`CODE_VERSION` with the options, for ``run_sweep(code_version=...)``.
 
     >>> code_version(GearSweepOptions(steps_per_mesh_period=64)).split(";")[:3]
-    ['gear_sweep-4', 'lyapunov_discard=1', 'lyapunov_interval_periods=20']
+    ['gear_sweep-5', 'lyapunov_discard=1', 'lyapunov_interval_periods=20']
     """
     fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()))
     return f"{CODE_VERSION};{fields}"
@@ -220,7 +230,8 @@ def gear_sweep_schema(config: Config, options: GearSweepOptions,
 
     - ``poincare_pinion_y`` [m], ``poincare_mesh_deflection`` [m]: section samples;
     - ``<channel>_min``, ``<channel>_mean``, ``<channel>_max`` for each of
-      :data:`CHANNELS`, over the recorded steps where the channel is finite;
+      :data:`ALL_CHANNELS` (every numeric mesh channel), over the recorded steps where
+      the channel is finite;
     - ``contact_fraction`` [-]: share of recorded steps with the teeth in contact;
     - ``zero_one_K`` [-] of the pinion y section samples (NaN below 30 samples);
     - ``lyapunov_exponent`` [1/s], ``lyapunov_per_common_period`` [-] (NaN
@@ -241,7 +252,7 @@ def gear_sweep_schema(config: Config, options: GearSweepOptions,
         ResultVariable("poincare_mesh_deflection", shape=(n,), dims=sample, unit="m",
                        description=f"mesh deflection, {options.section} section"),
     ]
-    for name, unit in CHANNELS.items():
+    for name, unit in ALL_CHANNELS.items():
         for stat in ("min", "mean", "max"):
             variables.append(ResultVariable(f"{name}_{stat}", unit=unit,
                                             description=f"{stat} of {name} over the record"))
@@ -331,7 +342,7 @@ def _lyapunov(gp: GearRotorProblem, prepared, state, options: GearSweepOptions) 
 def _diverged(n: int, state_size: int) -> tuple[dict[str, Any], np.ndarray]:
     result: dict[str, Any] = {"poincare_pinion_y": np.full(n, np.nan),
                               "poincare_mesh_deflection": np.full(n, np.nan)}
-    for name in CHANNELS:
+    for name in ALL_CHANNELS:
         for stat in ("min", "mean", "max"):
             result[f"{name}_{stat}"] = math.nan
     result |= {"contact_fraction": math.nan, "zero_one_K": math.nan,
@@ -411,7 +422,7 @@ def _gear_rotor_point(config: Config, initial_state: np.ndarray | None,
     y = section.displacement[-n_section:, 0]
     deflection = section.deflection[-n_section:]
     result: dict[str, Any] = {"poincare_pinion_y": y, "poincare_mesh_deflection": deflection}
-    for name in CHANNELS:
+    for name in ALL_CHANNELS:
         low, mean, high = _statistics(np.asarray(ds[name].values, dtype=float))
         result |= {f"{name}_min": low, f"{name}_mean": mean, f"{name}_max": high}
     result["contact_fraction"] = float(np.mean(ds["contact_regime"].values != 0))
