@@ -153,6 +153,8 @@ def test_chaotic_speed_range_and_variation_rates():
     np.testing.assert_allclose(q, [0.4, 0.0, 0.8])
     _, undefined = variation_rates([1.0, 2.0], [0.0, 0.0], 1.0)
     assert np.all(np.isnan(undefined))
+    empty = plot_sensitivity({"torque": (np.array([0.0, 1.0]), undefined)})
+    assert [t.get_gid() for t in empty.axes[0].texts] == ["undefined_note"]
     fig = plot_sensitivity({"viscosity": (p, q)})
     drawn = [a for a in fig.axes[0].lines if a.get_gid() == "sensitivity_0"][0]
     np.testing.assert_allclose(drawn.get_xdata(), [0.0, 0.2, 0.2])

@@ -101,7 +101,8 @@ def plot_sensitivity(rates: dict[str, tuple[np.ndarray, np.ndarray]]) -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
-        One marker line per parameter with gid ``sensitivity_<index>``.
+        One marker line per parameter with gid ``sensitivity_<index>``; when no rate
+        is defined (no chaos at the base point), a note with gid ``undefined_note``.
     """
     with paper_style():
         fig = new_figure(3.5, 2.6)
@@ -113,5 +114,14 @@ def plot_sensitivity(rates: dict[str, tuple[np.ndarray, np.ndarray]]) -> Figure:
                     label=label, gid=f"sensitivity_{i}")
         ax.set_xlabel("parameter variation rate [-]")
         ax.set_ylabel(r"chaotic speed range variation $|\Delta Q/Q|$ [-]")
+        drawn = [np.asarray(q, float) for _, q in rates.values()]
+        if not any(np.isfinite(q).any() for q in drawn):
+            # Q = 0 at the base point: say so instead of leaving an empty chart.
+            top = max((float(np.nanmax(p)) for p, _ in rates.values() if len(p)), default=1.0)
+            ax.set_xlim(0.0, 1.1 * top if top > 0 else 1.0)
+            ax.set_ylim(0.0, 1.0)
+            ax.text(0.5, 0.5, "no chaotic speed at the base point:\n"
+                    r"$Q = 0$, so $|\Delta Q/Q|$ is undefined", transform=ax.transAxes,
+                    ha="center", va="center", gid="undefined_note")
         ax.legend(loc="best")
     return fig
