@@ -30,7 +30,6 @@ from gearrotor.cli import (
     _json_safe,
     config_argument,
     main,
-    parse_speed_grid,
 )
 from gearrotor.cli_sweeps import (
     _base_config,
@@ -39,7 +38,9 @@ from gearrotor.cli_sweeps import (
     _run_options,
     _runs,
     _sweep_errors,
-    mesh_periods,
+    point_options,
+    speed_axis,
+    timing,
 )
 
 __all__ = ["critical_torque", "critical_viscosity", "sensitivity"]
@@ -63,15 +64,6 @@ def parse_range(text: str, *, option: str) -> tuple[float, float]:
     if not (np.isfinite(low) and np.isfinite(high) and 0 < low < high):
         raise UsageError(f"{option} needs 0 < LO < HI, got {text!r}")
     return low, high
-
-
-def _speed_axis(speeds: str):
-    from gearrotor.analysis.sweep import SweepAxis
-
-    grid = parse_speed_grid(speeds, option="--speeds")
-    if grid[0] <= 0:
-        raise UsageError(f"--speeds must start above 0 rpm, got {speeds!r}")
-    return SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
 
 
 def _critical_summary(ds, *, scale: float, display: str, elapsed: float | None,
@@ -106,8 +98,7 @@ def _critical_summary(ds, *, scale: float, display: str, elapsed: float | None,
         "code_version": ds.attrs.get("code_version", ""),
     }
     if elapsed is not None:
-        summary["wall_time_s"] = elapsed
-        summary["points_per_second"] = (computed or 0) / elapsed if elapsed > 0 else None
+        summary |= timing(elapsed, computed)
     return summary
 
 
@@ -116,7 +107,7 @@ def _run_critical(config_path: str, speeds: str, *, parameter: str, unit: str, l
                   display: str, y_label: str, figure: str, overrides: dict[str, Any],
                   transient, record, steps_per_period, section, output, as_json, resume,
                   scheduler, workers, serial, timeout) -> dict[str, Any]:
-    from gearrotor.analysis import critical, gear_sweep
+    from gearrotor.analysis import critical
     from gearrotor.analysis.sweep import SweepPlan
     from gearrotor.io.store import open_sweep
     from gearrotor.parallel.executor import run_sweep
@@ -124,15 +115,11 @@ def _run_critical(config_path: str, speeds: str, *, parameter: str, unit: str, l
     from gearrotor.plots.style import save_figure
 
     executor = _executor(serial, scheduler)
-    axis = _speed_axis(speeds)
+    axis = speed_axis(speeds)
     cfg = _base_config(config_path, overrides.pop("torque", None),
                        overrides.pop("viscosity", None), overrides)
-    steps = cfg.solver.steps_per_mesh_period if steps_per_period is None else steps_per_period
-    z1 = cfg.gear.pinion.teeth
-    point = gear_sweep.GearSweepOptions(steps_per_mesh_period=steps,
-                                        transient=mesh_periods(transient, z1),
-                                        record=mesh_periods(record, z1), section=section,
-                                        with_lyapunov=True)
+    point = point_options(cfg, steps_per_period=steps_per_period, transient=transient,
+                          record=record, section=section, with_lyapunov=True)
     options = critical.CriticalOptions(parameter=parameter, low=low, high=high,
                                        chaotic_side=chaotic_side, point=point,
                                        relative_tolerance=tolerance, unit=unit)
@@ -264,13 +251,13 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
              "torque": ("operating.torque", "N m", "N m", 1.0)}
     if not names or any(n not in paths for n in names) or len(set(names)) != len(names):
         raise UsageError(f"--parameters must list viscosity and/or torque, got {parameters!r}")
-    axis = _speed_axis(speeds)
+    axis = speed_axis(speeds)
     base = _base_config(config, options["torque"], options["viscosity"])
     out = Path(options.pop("output"))
     as_json = options.pop("as_json")
     summary: dict[str, Any] = {"speeds_rpm": [v * 30 / np.pi for v in axis.values],
                                "variations": rates, "parameters": {}}
-    series = {}
+    series, base_q = {}, {}
     for name in names:
         path, unit, display, scale = paths[name]
         p0 = float(base.lubricant.viscosity if name == "viscosity" else base.operating.torque)
@@ -280,15 +267,13 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
                    with_lyapunov=True, emit=False, **options)
         ds = open_sweep(run["store"]).load()
         branch = ds.isel(direction=0) if "direction" in ds.dims else ds
-        chaotic = np.asarray(branch["classification"].values) == LABELS.index("chaotic")
-        chaotic &= np.asarray(branch["done"].values, dtype=bool)
-        order = list(branch["done"].dims)
-        if order.index("speed") != 0:
-            chaotic = chaotic.T
+        chaotic = ((branch["classification"] == LABELS.index("chaotic")) & branch["done"]
+                   ).transpose("speed", name).values
         speeds_rpm = np.asarray(branch["speed"].values) * 30 / np.pi
         q = np.array([chaotic_speed_range(speeds_rpm, chaotic[:, k])
                       for k in range(len(values))])
         rate_p, rate_q = variation_rates(values, q, p0)
+        base_q[name] = float(q[values.index(p0)])
         series[f"{name} |Δ{'η/η0' if name == 'viscosity' else 'M/M'}|"] = (rate_p, rate_q)
         summary["parameters"][name] = {
             "base_value": p0 * scale, "unit": display,
@@ -297,16 +282,12 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
             "chaotic_intervals": run["chaotic_intervals"], "counts": run["counts"],
             "store": run["store"], "wall_time_s": run.get("wall_time_s"),
         }
-    base_q = {n: summary["parameters"][n]["chaotic_range_rpm"][
-        summary["parameters"][n]["values"].index(summary["parameters"][n]["base_value"])]
-        for n in names}
     summary["base_chaotic_range_rpm"] = base_q
     if not any(base_q.values()):
         summary["note"] = ("no chaotic speed at the base parameters: Q = 0, so the variation "
-                           "rate |ΔQ/Q| is undefined (NaN) and the chart shows no points")
-    summary["wall_time_s"] = time.perf_counter() - started
+                           "rate |ΔQ/Q| is undefined (NaN); the chart says so")
     points = sum(len(e["values"]) for e in summary["parameters"].values()) * len(axis.values)
-    summary["points_per_second"] = points / summary["wall_time_s"]
+    summary |= timing(time.perf_counter() - started, points)
     fig = plot_sensitivity(series)
     summary["figures"] = [str(p) for p in save_figure(fig, out / "sensitivity")]
     (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")

@@ -155,9 +155,32 @@ def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity
     return func
 
 
-def _sweep_options(func: Callable) -> Callable:
-    """The options shared by `bifurcation`, `sweep` and `compare-friction`."""
-    return _run_options(func)
+def speed_axis(speeds: str, *, option: str = "--speeds"):
+    """The ``operating.speed`` sweep axis of a ``START:STOP:N`` rpm grid (START > 0)."""
+    from gearrotor.analysis.sweep import SweepAxis
+
+    grid = parse_speed_grid(speeds, option=option)
+    if grid[0] <= 0:
+        raise UsageError(f"{option} must start above 0 rpm, got {speeds!r}")
+    return SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
+
+
+def point_options(cfg, *, steps_per_period, transient, record, section, with_lyapunov):
+    """The :class:`GearSweepOptions` of the per-point run options of the commands."""
+    from gearrotor.analysis.gear_sweep import GearSweepOptions
+
+    z1 = cfg.gear.pinion.teeth
+    return GearSweepOptions(
+        steps_per_mesh_period=(cfg.solver.steps_per_mesh_period if steps_per_period is None
+                               else steps_per_period),
+        transient=mesh_periods(transient, z1), record=mesh_periods(record, z1),
+        section=section, with_lyapunov=with_lyapunov)
+
+
+def timing(elapsed: float, computed: int | None) -> dict[str, Any]:
+    """``wall_time_s`` and ``points_per_second`` of a summary."""
+    return {"wall_time_s": elapsed,
+            "points_per_second": (computed or 0) / elapsed if elapsed > 0 else None}
 
 
 def _base_config(config_path: str, torque: float | None, viscosity: float | None,
@@ -233,8 +256,7 @@ def sweep_summary(ds, *, elapsed: float | None = None, computed: int | None = No
         summary["points_xu_extrapolated"] = int(np.count_nonzero(
             np.asarray(ds["xu_extrapolated"].values, dtype=bool) & done))
     if elapsed is not None:
-        summary["wall_time_s"] = elapsed
-        summary["points_per_second"] = (computed or 0) / elapsed if elapsed > 0 else None
+        summary |= timing(elapsed, computed)
     return summary
 
 
@@ -260,12 +282,8 @@ def _run(config_path: str, axes: Sequence, *, torque, viscosity, transient, reco
 
     executor = _executor(serial, scheduler)
     cfg = _base_config(config_path, torque, viscosity, overrides)
-    steps = cfg.solver.steps_per_mesh_period if steps_per_period is None else steps_per_period
-    z1 = cfg.gear.pinion.teeth
-    options = gear_sweep.GearSweepOptions(
-        steps_per_mesh_period=steps, transient=mesh_periods(transient, z1),
-        record=mesh_periods(record, z1), section=section,
-        with_lyapunov=with_lyapunov)
+    options = point_options(cfg, steps_per_period=steps_per_period, transient=transient,
+                            record=record, section=section, with_lyapunov=with_lyapunov)
     if continuation == "off":
         plan = SweepPlan(tuple(axes))
     else:
@@ -310,18 +328,12 @@ def _summary_lines(summary: dict[str, Any]) -> list[str]:
 @main.command()
 @config_argument
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
-@_sweep_options
+@_run_options
 @_handle_errors
 @_sweep_errors
 def bifurcation(config: str, speeds: str, **options) -> None:
     """Bifurcation diagram against the speed: Poincaré samples, classes, Fig. 7 channels."""
-    from gearrotor.analysis.sweep import SweepAxis
-
-    grid = parse_speed_grid(speeds, option="--speeds")
-    if grid[0] <= 0:
-        raise UsageError(f"--speeds must start above 0 rpm, got {speeds!r}")
-    axis = SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
-    _run(config, [axis], **options)
+    _run(config, [speed_axis(speeds)], **options)
 
 
 @main.command()
@@ -329,7 +341,7 @@ def bifurcation(config: str, speeds: str, **options) -> None:
 @click.option("--param", "params", multiple=True, required=True,
               help="PATH=START:STOP:N [unit] or PATH=V1,V2,... (repeatable, 1 to 3 axes), "
                    "e.g. 'operating.speed=1000:20000:96 rpm'.")
-@_sweep_options
+@_run_options
 @_handle_errors
 @_sweep_errors
 def sweep(config: str, params: tuple[str, ...], **options) -> None:
@@ -366,7 +378,7 @@ def plot(store: str, output: str, as_json: bool) -> None:
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--friction", type=float, default=None,
               help="The constant friction coefficient (default: tribology.constant_friction).")
-@_sweep_options
+@_run_options
 @_handle_errors
 @_sweep_errors
 def compare_friction(config: str, speeds: str, friction: float | None, **options) -> None:
@@ -375,18 +387,14 @@ def compare_friction(config: str, speeds: str, friction: float | None, **options
     Two speed sweeps (DIR/lubrication and DIR/constant, each a resumable store) and
     DIR/compare_friction.png/svg, the paper's central comparison.
     """
-    from gearrotor.analysis.sweep import SweepAxis
     from gearrotor.io.store import open_sweep
     from gearrotor.plots.style import save_figure
     from gearrotor.plots.sweep import plot_friction_comparison
 
     started = time.perf_counter()
-    grid = parse_speed_grid(speeds, option="--speeds")
-    if grid[0] <= 0:
-        raise UsageError(f"--speeds must start above 0 rpm, got {speeds!r}")
+    axis = speed_axis(speeds)
     if friction is not None and not 0.0 <= friction <= 1.0:
         raise UsageError(f"--friction must be in [0, 1], got {friction!r}")
-    axis = SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
     out = Path(options.pop("output"))
     as_json = options.pop("as_json")
     constant = {"tribology.friction_model": "constant"}
@@ -418,7 +426,7 @@ def compare_friction(config: str, speeds: str, friction: float | None, **options
         for name in stores
     }
     summary["wall_time_s"] = time.perf_counter() - started
-    summary["speeds_rpm"] = [float(v) * 30.0 / np.pi for v in grid]
+    summary["speeds_rpm"] = [float(v) * 30.0 / np.pi for v in axis.values]
     summary["constant_friction"] = mu
     summary["figures"] = [str(p) for p in paths]
     _emit(summary, as_json, [f"{k}: {summary[k]['store']}" for k in stores]
@@ -436,12 +444,9 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
     configuration, the grid or the code changed since) is not overwritten: it is
     renamed ``sweep.zarr.stale-N`` (said on stderr) and the diagram computed again.
     """
-    from gearrotor.analysis.sweep import SweepAxis, SweepError
+    from gearrotor.analysis.sweep import SweepError
 
-    grid = parse_speed_grid(speeds, option="--bifurcation-speeds")
-    if grid[0] <= 0:
-        raise UsageError(f"--bifurcation-speeds must start above 0 rpm, got {speeds!r}")
-    axis = SweepAxis("operating.speed", tuple(grid), unit="rad/s", display_unit="rpm")
+    axis = speed_axis(speeds, option="--bifurcation-speeds")
 
     def run() -> dict[str, Any]:
         return _run(config_path, [axis], torque=None, viscosity=None, transient=300,
