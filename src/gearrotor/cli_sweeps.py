@@ -444,7 +444,7 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
     configuration, the grid or the code changed since) is not overwritten: it is
     renamed ``sweep.zarr.stale-N`` (said on stderr) and the diagram computed again.
     """
-    from gearrotor.analysis.sweep import SweepError
+    from gearrotor.io.store import StoreMismatchError
 
     axis = speed_axis(speeds, option="--bifurcation-speeds")
 
@@ -457,10 +457,8 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
 
     try:
         return run()
-    except SweepError as err:
+    except StoreMismatchError as err:
         store = Path(output) / STORE_NAME
-        if not store.exists() or "is being written by another run" in str(err):
-            raise
         n = 1
         while store.with_name(f"{STORE_NAME}.stale-{n}").exists():
             n += 1

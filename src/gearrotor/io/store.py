@@ -51,8 +51,8 @@ from zarr.core.sync import sync
 from gearrotor import __version__
 from gearrotor.analysis.sweep import ResultSchema, SweepError, SweepPlan
 
-__all__ = ["STORE_FORMAT", "SweepStore", "open_store", "open_sweep", "run_history",
-           "sweep_fingerprint"]
+__all__ = ["STORE_FORMAT", "StoreMismatchError", "SweepStore", "open_store", "open_sweep",
+           "run_history", "sweep_fingerprint"]
 
 STORE_FORMAT = 2
 #: Prefix of the arrays that pack the scalar variables of one dtype (see _packing).
@@ -126,6 +126,15 @@ def _axis_text(axis: Mapping[str, Any]) -> str:
 def _short(value: Any) -> str:
     text = value if isinstance(value, str) else _json(value)
     return text if len(text) <= 160 else text[:157] + "..."
+
+
+class StoreMismatchError(SweepError):
+    """A store cannot be resumed by this sweep: it is not one, or holds another sweep.
+
+    Raised by :func:`open_store` with ``resume`` for a directory that is not a sweep store,
+    a store of another ``sweep_format``, one whose creation was interrupted, or one of a
+    different sweep (configuration, plan, schema or code version).  Nothing is changed.
+    """
 
 
 def _packing(schema: ResultSchema) -> dict[str, list]:
@@ -371,18 +380,19 @@ def open_store(path: str | Path, plan: SweepPlan, schema: ResultSchema, *, confi
     try:
         group = zarr.open_group(zarr.storage.LocalStore(path), mode="r+", zarr_format=3)
     except (FileNotFoundError, ValueError, zarr.errors.BaseZarrError) as err:
-        raise SweepError(f"{path} exists but is not a sweep store ({err}): choose another "
-                         "output path (-o)") from None
+        raise StoreMismatchError(f"{path} exists but is not a sweep store ({err}): choose "
+                                 "another output path (-o)") from None
     stored = dict(group.attrs)
     if stored.get("sweep_format") != STORE_FORMAT:
-        raise SweepError(f"{path} is not a gearrotor sweep store of format {STORE_FORMAT} "
-                         f"(sweep_format = {stored.get('sweep_format')!r}): choose another "
-                         "output path (-o)")
+        raise StoreMismatchError(f"{path} is not a gearrotor sweep store of format "
+                                 f"{STORE_FORMAT} (sweep_format = "
+                                 f"{stored.get('sweep_format')!r}): choose another output "
+                                 "path (-o)")
     if "sweep_hash" not in stored:
-        raise SweepError(f"{path} was not completely created (the run creating it stopped): "
-                         "delete it and start again")
+        raise StoreMismatchError(f"{path} was not completely created (the run creating it "
+                                 "stopped): delete it and start again")
     if stored["sweep_hash"] != parts["sweep_hash"]:
-        raise SweepError(
+        raise StoreMismatchError(
             f"cannot resume {path}: it holds a different sweep — "
             + "; ".join(_describe_differences(stored, parts))
             + ". Write this sweep to a new output path (-o) and drop --resume, or resume with "
