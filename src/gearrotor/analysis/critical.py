@@ -53,6 +53,7 @@ from typing import Any
 import numpy as np
 
 from gearrotor.analysis.gear_sweep import LABELS, GearSweepOptions, gear_rotor_point
+from gearrotor.analysis.gear_sweep import code_version as gear_sweep_code_version
 from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError
 from gearrotor.io.config import Config, override
 
@@ -248,11 +249,14 @@ class CriticalOptions:
 
 
 def code_version(options: CriticalOptions) -> str:
-    """:data:`CODE_VERSION` with the options (part of the sweep's identity)."""
-    fields = {k: v for k, v in asdict(options).items() if k != "point"}
-    point = ";".join(f"{k}={v}" for k, v in sorted(asdict(options.point).items()))
-    return f"{CODE_VERSION};" + ";".join(f"{k}={v}" for k, v in sorted(fields.items())) \
-        + f";point:{point}"
+    """:data:`CODE_VERSION` with the options and the point function's own code version.
+
+    The runs' version (:func:`gearrotor.analysis.gear_sweep.code_version`, with its
+    CODE_VERSION) is part of it, so a search made with another point function is not
+    resumed.
+    """
+    fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()) if k != "point")
+    return f"{CODE_VERSION};{fields};point:{gear_sweep_code_version(options.point)}"
 
 
 def critical_schema(options: CriticalOptions) -> ResultSchema:
