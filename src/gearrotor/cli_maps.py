@@ -104,9 +104,10 @@ def _critical_summary(ds, *, scale: float, display: str, elapsed: float | None,
 
 def _run_critical(config_path: str, speeds: str, *, parameter: str, unit: str, low: float,
                   high: float, chaotic_side: str, tolerance: float, scale: float,
-                  display: str, y_label: str, figure: str, overrides: dict[str, Any],
-                  transient, record, steps_per_period, section, output, as_json, resume,
-                  scheduler, workers, serial, timeout) -> dict[str, Any]:
+                  display: str, y_label: str, figure: str, torque: float | None = None,
+                  viscosity: float | None = None, transient, record, steps_per_period,
+                  section, output, as_json, resume, scheduler, workers, serial,
+                  timeout) -> dict[str, Any]:
     from gearrotor.analysis import critical
     from gearrotor.analysis.sweep import SweepPlan
     from gearrotor.io.store import open_sweep
@@ -116,8 +117,7 @@ def _run_critical(config_path: str, speeds: str, *, parameter: str, unit: str, l
 
     executor = _executor(serial, scheduler)
     axis = speed_axis(speeds)
-    cfg = _base_config(config_path, overrides.pop("torque", None),
-                       overrides.pop("viscosity", None), overrides)
+    cfg = _base_config(config_path, torque, viscosity)
     point = point_options(cfg, steps_per_period=steps_per_period, transient=transient,
                           record=record, section=section, with_lyapunov=True)
     options = critical.CriticalOptions(parameter=parameter, low=low, high=high,
@@ -175,7 +175,7 @@ def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance
     _run_critical(config, speeds, parameter="lubricant.viscosity", unit="Pa s",
                   low=low * 1e-3, high=high * 1e-3, chaotic_side="below", tolerance=tolerance,
                   scale=1e3, display="cP", y_label="critical viscosity [cP]",
-                  figure="critical_viscosity", overrides={"torque": torque}, **options)
+                  figure="critical_viscosity", torque=torque, **options)
 
 
 @main.command(name="critical-torque")
@@ -207,7 +207,7 @@ def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: f
                   high=high, chaotic_side="above", tolerance=tolerance, scale=1.0 / rated,
                   display="x rated torque",
                   y_label=f"critical torque / rated torque ({rated:g} N m) [-]",
-                  figure="critical_torque", overrides={"viscosity": viscosity}, **options)
+                  figure="critical_torque", viscosity=viscosity, **options)
 
 
 def _parse_variations(text: str) -> list[float]:
