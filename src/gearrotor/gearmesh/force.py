@@ -139,6 +139,7 @@ __all__ = [
     "MeshChannels",
     "MeshCoupling",
     "MeshCouplingError",
+    "checked_speed_viscosity",
     "contact_point_values",
     "mesh_state",
     "mesh_state_scalar",
@@ -600,6 +601,17 @@ def _finish(result, iterations, phase_index, tables, parameters):
     )
 
 
+def checked_speed_viscosity(speed, viscosity) -> tuple[float, float]:
+    """(Ω1, η0) as floats, or ValueError unless both are finite and > 0 [rad/s, Pa s]."""
+    speed = float(speed)
+    viscosity = float(viscosity)
+    if not (math.isfinite(speed) and speed > 0.0):
+        raise ValueError(f"speed (of the pinion) must be > 0 rad/s, got {speed!r}")
+    if not (math.isfinite(viscosity) and viscosity > 0.0):
+        raise ValueError(f"viscosity must be > 0 Pa s, got {viscosity!r}")
+    return speed, viscosity
+
+
 def _check_call(phase_index, tables, speed, viscosity, options):
     if not (np.issubdtype(phase_index.dtype, np.integer)
             or np.all(phase_index == np.round(phase_index))):
@@ -611,12 +623,7 @@ def _check_call(phase_index, tables, speed, viscosity, options):
             f"{tables.n_phase} phases), got values in {index.min()}..{index.max()}; "
             "reduce the step counter modulo N"
         )
-    speed = float(speed)
-    viscosity = float(viscosity)
-    if not (math.isfinite(speed) and speed > 0.0):
-        raise ValueError(f"speed (of the pinion) must be > 0 rad/s, got {speed!r}")
-    if not (math.isfinite(viscosity) and viscosity > 0.0):
-        raise ValueError(f"viscosity must be > 0 Pa s, got {viscosity!r}")
+    speed, viscosity = checked_speed_viscosity(speed, viscosity)
     if (options.friction_model == "lubrication"
             and speed * tables.max_entrainment_per_speed > XU_MAX_ENTRAINMENT_VELOCITY):
         warnings.warn(

@@ -48,7 +48,12 @@ import warnings
 
 import numpy as np
 
-from gearrotor.gearmesh.force import MeshChannels, MeshCoupling, mesh_state
+from gearrotor.gearmesh.force import (
+    MeshChannels,
+    MeshCoupling,
+    checked_speed_viscosity,
+    mesh_state,
+)
 from gearrotor.gearmesh.parameters import MeshOptions, MeshParameters, half_backlash
 from gearrotor.gearmesh.tables import MeshTables
 from gearrotor.integrate.coupling import CouplingHook
@@ -105,12 +110,7 @@ def _check_setup(tables: MeshTables, parameters: MeshParameters, options: MeshOp
             "(engine coupling_mode='lagged'), or evaluate the fixed point with "
             "gearrotor.gearmesh.force.mesh_state"
         )
-    speed = float(speed)
-    viscosity = float(viscosity)
-    if not (math.isfinite(speed) and speed > 0.0):
-        raise ValueError(f"speed (of the pinion) must be > 0 rad/s, got {speed!r}")
-    if not (math.isfinite(viscosity) and viscosity > 0.0):
-        raise ValueError(f"viscosity must be > 0 Pa s, got {viscosity!r}")
+    speed, viscosity = checked_speed_viscosity(speed, viscosity)
     if not math.isclose(tables.cos_base_helix, parameters.cos_base_helix, rel_tol=1e-12):
         raise ValueError(
             f"tables and parameters describe different gear pairs (cos beta_b "
