@@ -3,8 +3,8 @@
 :func:`run_sweep` turns a :class:`~gearrotor.analysis.sweep.SweepPlan` into
 tasks, runs them and writes each finished point to the store at once.
 
-Tasks.  Every point is one Dask task.  An independent point has no inputs but
-the configuration; in a continuation chain the task of point i+1 takes the
+Tasks.  Every point is one Dask task.  An independent point has no input but
+the shared one (below); in a continuation chain the task of point i+1 takes the
 *output of the task of point i* (its final state) as an input, so a chain is
 a linear dependency graph: its points run one after the other (usually on one
 worker, where the state already is), different chains run in parallel, and
@@ -12,11 +12,14 @@ each point reports as soon as it finishes (per-point progress and writes).  A
 lost worker loses at most the points it held; the scheduler recomputes them
 from their inputs (tasks are pure: same inputs, same bits) and, since the
 client only writes what :func:`distributed.as_completed` hands it, every point
-is written once.
+is written once.  The shared input, the point function, configuration and
+schema, is the result of one more task that every point task depends on:
+pickled once by the client, fetched once by each worker, computed again if the
+worker holding it dies.
 
 Writes.  The client process is the only writer: results come back as they
 complete and :meth:`~gearrotor.io.store.SweepStore.write_point` writes each
-one (values, state, then ``done``) before the next is handled.  On resume the
+one (its record row, then ``done``) before the next is handled.  On resume the
 done points are skipped; a chain restarts at its first point not done, from
 the saved final state of the point before it.
 
@@ -56,6 +59,13 @@ __all__ = ["PointFailure", "PointOutcome", "SweepPointError", "SweepRun", "compu
 
 # Set in every worker process before it starts (BLAS pools would fight over the cores).
 SINGLE_THREADED = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+# Dask's periodic work that only a dashboard reads (a local cluster has none): the statistical
+# profiler samples each worker's stack every 10 ms, the system monitors poll every 0.5 s.
+# Each costs CPU on the cores the points run on.
+LOCAL_QUIET = {"distributed.worker.profile.enabled": False,
+               "distributed.admin.system-monitor.interval": "5s"}
 
 
 class SweepPointError(RuntimeError):
@@ -213,11 +223,24 @@ def _run_serial(plan, point_fn, config, schema, store, pending, progress) -> Non
             previous = outcome
 
 
+def _shared(point_fn: PointFunction, config: Config, schema: ResultSchema) -> tuple:
+    return point_fn, config, schema
+
+
+def _compute_shared(shared: tuple, *args, **inputs) -> PointOutcome:
+    return compute_point(*shared, *args, **inputs)
+
+
 def _run_dask(client, plan, point_fn, config, schema, store, pending, progress,
               retries: int) -> None:
     from distributed import KilledWorker, as_completed
 
     token = uuid.uuid4().hex[:10]
+    # The point function, configuration and schema reach each worker once, as the result
+    # of one task every point depends on (pickled once here; recomputed from the graph
+    # if the worker holding it dies), instead of once per point.
+    shared = client.submit(_shared, point_fn, config, schema, key=f"gearrotor-shared-{token}",
+                           pure=False)
     completed = as_completed()
     where = {}
     for chain, start in pending:
@@ -225,7 +248,7 @@ def _run_dask(client, plan, point_fn, config, schema, store, pending, progress,
         for index in chain:
             args = _task_args(plan, index)
             inputs = {"previous": previous} if previous is not None else {"initial_state": start}
-            future = client.submit(compute_point, point_fn, config, schema, *args, **inputs,
+            future = client.submit(_compute_shared, shared, *args, **inputs,
                                    key=f"gearrotor-point-{token}-{'-'.join(map(str, index))}",
                                    retries=retries, pure=False)
             where[future.key] = args[-1]
@@ -251,7 +274,7 @@ def _local_cluster(n_workers: int):
     from distributed import LocalCluster
 
     environ = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **SINGLE_THREADED}
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ}):
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": environ, **LOCAL_QUIET}):
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                             host="127.0.0.1", dashboard_address=None, env=SINGLE_THREADED)
 
