@@ -7,24 +7,26 @@ Layout (docs/sweeps.md has the full description)::
                              schema (JSON text), code_version, sweep_hash, ...
       <axis name>            one coordinate per axis [SI], attrs units, config_path
       direction              "up"/"down" (continuation plans only)
-      <result variable>      (direction?, axes..., result dims...) NaN / -1 / False,
-                             for the variables with result dimensions
-      _scalars_<dtype>       (direction?, axes..., k): the k scalar variables of
-                             one dtype, packed (open_sweep splits them by name)
-      state                  (direction?, axes..., state_component) final states
+      _record_float64        (direction?, axes..., field): one row per point, every
+                             result variable (flattened) and the final state
+                             side by side, NaN until written; attr
+                             record_fields says which columns hold what
+                             (open_sweep splits the rows into named variables)
+      _record_int64          the same for int64 variables, if any (-1 filled)
       done                   (direction?, axes...) True once a point is written
       runs/                  a group whose attrs hold the run history (times,
                              executor): kept out of the dataset, which is
                              therefore identical however the sweep ran
 
-Arrays are preallocated (chunks not yet written read as the fill value).  A
-point is written by :meth:`SweepStore.write_point`: every array's slice and
-its state (concurrently), then ``done`` last, each a chunk file replaced atomically by
-Zarr's LocalStore (write to a temporary file, rename), so a process killed at
-any moment leaves each point either done with all its values or not done.
-Chunks hold one point along every grid dimension except the innermost
-(the continuation axis, else the last axis), which is chunked by up to 64
-points.
+Every dtype a result may have except int64 is exact in float64, so a point is
+one row of one array.  Arrays are preallocated (chunks not yet written read as
+the fill value).  A point is written by :meth:`SweepStore.write_point`: its
+record row, then ``done``, each a chunk file replaced atomically by Zarr's
+LocalStore (write to a temporary file, rename), so a process killed at any
+moment leaves each point either done with all its values or not done.  Chunks
+hold one point along every grid dimension except the innermost (the
+continuation axis, else the last axis), which is chunked by up to 64 points
+(fewer for wide records, so that rewriting a chunk stays cheap).
 
 There is one writer: the process running the sweep holds ``runs/writer.lock``
 (its host and pid) while the store is open for writing; a lock left by a
@@ -33,10 +35,10 @@ killed process on the same host is taken over.
 
 from __future__ import annotations
 
-import asyncio
 import difflib
 import hashlib
 import json
+import math
 import os
 import socket
 from collections.abc import Mapping
@@ -46,18 +48,21 @@ from typing import Any
 import numpy as np
 import xarray as xr
 import zarr
-from zarr.core.sync import sync
 
 from gearrotor import __version__
-from gearrotor.analysis.sweep import ResultSchema, SweepError, SweepPlan
+from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError, SweepPlan
 
 __all__ = ["STORE_FORMAT", "StoreMismatchError", "SweepStore", "open_store", "open_sweep",
            "run_history", "sweep_fingerprint"]
 
-STORE_FORMAT = 2
-#: Prefix of the arrays that pack the scalar variables of one dtype (see _packing).
-_PACKED = "_scalars_"
+STORE_FORMAT = 3
+#: Prefix of the arrays holding one row per point (see _record_fields).
+_RECORD = "_record_"
+#: Result dtypes a float64 holds exactly (int64 is kept in a record of its own).
+_EXACT_IN_FLOAT64 = frozenset({"float64", "float32", "int32", "int16", "int8", "bool"})
 _CHUNK_ALONG = 64
+#: Bytes of a record chunk above which it holds fewer than _CHUNK_ALONG points.
+_CHUNK_BYTES = 65536
 _LOCK = "writer.lock"
 
 
@@ -137,19 +142,28 @@ class StoreMismatchError(SweepError):
     """
 
 
-def _packing(schema: ResultSchema) -> dict[str, list]:
-    """Packed array name -> the scalar variables it holds, one array per dtype.
+def _record_fields(schema: ResultSchema) -> dict[str, list[tuple[str, int, int]]]:
+    """Record array name -> its fields (variable name or ``"state"``, first, last + 1 column).
 
-    A point's scalars (tens of them for the gear-rotor) are written as one slice of one
-    array per dtype instead of one array each: a Zarr write costs ~1 ms of the client's
-    CPU whatever its size, and the client shares the cores with the workers.
-    :func:`open_sweep` splits them back into named variables.
+    A point's results (tens of scalars, section samples and the final state for the
+    gear-rotor) are written as one row of one array instead of one array each: a Zarr
+    write costs one to two milliseconds of the client's CPU whatever its size, and the
+    client shares the cores with the workers.  :func:`open_sweep` splits the rows back
+    into named variables of their declared dtypes.
     """
-    packed: dict[str, list] = {}
+    fields: dict[str, list[tuple[str, int, int]]] = {}
+
+    def add(dtype: str, name: str, size: int) -> None:
+        columns = fields.setdefault(_RECORD + dtype, [])
+        start = columns[-1][2] if columns else 0
+        columns.append((name, start, start + size))
+
     for v in schema.variables:
-        if v.shape == ():
-            packed.setdefault(_PACKED + v.dtype, []).append(v)
-    return packed
+        add("float64" if v.dtype in _EXACT_IN_FLOAT64 else v.dtype, v.name,
+            math.prod(v.shape))
+    if schema.state_size:
+        add("float64", "state", schema.state_size)
+    return fields
 
 
 def _variable_attrs(v) -> dict[str, Any]:
@@ -160,11 +174,13 @@ def _variable_attrs(v) -> dict[str, Any]:
     return attrs
 
 
-def _chunks(plan: SweepPlan, extra: tuple[int, ...]) -> tuple[int, ...]:
+def _chunks(plan: SweepPlan, extra: tuple[int, ...] = (), itemsize: int = 1
+            ) -> tuple[int, ...]:
     grid = [1] * len(plan.shape)
     inner = (plan.names.index(plan.continuation_axis) if plan.mode == "continuation"
              else len(plan.names) - 1) + (1 if plan.directions else 0)
-    grid[inner] = min(plan.shape[inner], _CHUNK_ALONG)
+    along = max(1, min(_CHUNK_ALONG, _CHUNK_BYTES // (itemsize * math.prod(extra))))
+    grid[inner] = min(plan.shape[inner], along)
     return (*grid, *extra)
 
 
@@ -181,12 +197,8 @@ class SweepStore:
     def __init__(self, path: Path, plan: SweepPlan, schema: ResultSchema,
                  group: zarr.Group) -> None:
         self.path, self.plan, self.schema, self._group = path, plan, schema, group
-        self._packed = {name: [v.name for v in members]
-                        for name, members in _packing(schema).items()}
-        single = [v.name for v in schema.variables if v.shape != ()]
-        self._arrays = {name: group[name] for name in (*single, *self._packed, "done")}
-        if schema.state_size:
-            self._arrays["state"] = group["state"]
+        self._fields = _record_fields(schema)
+        self._arrays = {name: group[name] for name in (*self._fields, "done")}
         self._runs = group["runs"]
         self._lock: Path | None = None
 
@@ -238,29 +250,27 @@ class SweepStore:
         if not self._arrays["done"][index]:
             raise SweepError(f"point {self.plan.describe(index)} of {self.path} is not done: it "
                              "has no final state")
-        return np.asarray(self._arrays["state"][index], dtype=float)
+        name, first, last = next((record, first, last)
+                                 for record, fields in self._fields.items()
+                                 for field, first, last in fields if field == "state")
+        return np.asarray(self._arrays[name][(*index, slice(first, last))], dtype=float)
 
     def write_point(self, index: tuple[int, ...], values: Mapping[str, np.ndarray],
                     state: np.ndarray) -> None:
         """Write one point's values and final state, then mark it done.
 
         ``values`` and ``state`` as returned by :meth:`ResultSchema.normalise`.
-        Each write replaces whole chunk files atomically and ``done`` comes
-        last, so a kill in between leaves the point not done (computed again
-        on resume).  The variables and the state are written concurrently
-        (Zarr's asynchronous API, one round trip of its event loop): a third of
-        the CPU time of one synchronous write per array, which matters because
-        the client shares the cores with the workers.
+        The point is one row of each record array (one array unless the schema
+        has int64 variables); each write replaces whole chunk files atomically
+        and ``done`` comes last, so a kill in between leaves the point not done
+        (computed again on resume).
         """
-        writes = [self._arrays[v.name].async_array.setitem(index, values[v.name])
-                  for v in self.schema.variables if v.shape != ()]
-        for name, members in self._packed.items():
+        for name, fields in self._fields.items():
             array = self._arrays[name]
-            packed = np.array([values[m] for m in members], dtype=array.dtype)
-            writes.append(array.async_array.setitem(index, packed))
-        if self.schema.state_size:
-            writes.append(self._arrays["state"].async_array.setitem(index, state))
-        sync(_gather(writes))  # the variables and the state at once (one event-loop trip)
+            row = np.empty(fields[-1][2], dtype=array.dtype)
+            for field, first, last in fields:
+                row[first:last] = (state if field == "state" else values[field]).ravel()
+            array[index] = row
         self._arrays["done"][index] = True
 
     # -- run history (timing: kept out of the dataset)
@@ -272,10 +282,6 @@ class SweepStore:
         else:
             history.append(dict(entry))
         self._runs.attrs["history"] = history
-
-
-async def _gather(coroutines):
-    await asyncio.gather(*coroutines)
 
 
 def _alive(pid: int) -> bool:
@@ -312,28 +318,19 @@ def _create(path: Path, plan: SweepPlan, schema: ResultSchema, config_text: str,
                                  dimension_names=["direction"],
                                  attributes={"long_name": "continuation direction"})
         arr[...] = np.array(plan.directions)
-    for v in schema.variables:
-        if v.shape == ():
-            continue
-        group.create_array(v.name, shape=plan.shape + v.shape, chunks=_chunks(plan, v.shape),
-                           dtype=v.dtype, fill_value=v.fill_value,
-                           dimension_names=[*plan.dims, *v.dims], attributes=_variable_attrs(v))
-    for name, members in _packing(schema).items():
-        n = len(members)
+    for name, fields in _record_fields(schema).items():
+        dtype = name.removeprefix(_RECORD)
+        width = fields[-1][2]
         group.create_array(
-            name, shape=(*plan.shape, n), chunks=_chunks(plan, (n,)), dtype=members[0].dtype,
-            fill_value=members[0].fill_value, dimension_names=[*plan.dims, name + "_index"],
-            attributes={"long_name": "scalar results of one dtype, packed (open_sweep "
-                                     "splits them)",
-                        "packed_variables": [{"name": v.name, **_variable_attrs(v)}
-                                             for v in members]})
-    if schema.state_size:
-        group.create_array("state", shape=(*plan.shape, schema.state_size),
-                           chunks=_chunks(plan, (schema.state_size,)), dtype="float64",
-                           fill_value=float("nan"), dimension_names=[*plan.dims, "state_component"],
-                           attributes={"long_name": "final state of the point (restarts a "
-                                                    "continuation chain on resume)"})
-    group.create_array("done", shape=plan.shape, chunks=_chunks(plan, ()), dtype="bool",
+            name, shape=(*plan.shape, width),
+            chunks=_chunks(plan, (width,), np.dtype(dtype).itemsize),
+            dtype=dtype, fill_value=float("nan") if dtype == "float64" else -1,
+            dimension_names=[*plan.dims, name + "_field"],
+            attributes={"long_name": "one row per point: the result variables (flattened) and "
+                                     "the final state (open_sweep splits them)",
+                        "record_fields": [{"name": f, "first": a, "last": b}
+                                          for f, a, b in fields]})
+    group.create_array("done", shape=plan.shape, chunks=_chunks(plan), dtype="bool",
                        fill_value=False, dimension_names=list(plan.dims),
                        attributes={"long_name": "point computed and written"})
     group.create_group("runs", attributes={"history": []})
@@ -404,7 +401,7 @@ def open_store(path: str | Path, plan: SweepPlan, schema: ResultSchema, *, confi
 
 
 def open_sweep(path: str | Path) -> xr.Dataset:
-    """The results of a sweep store as an xarray Dataset (lazily loaded).
+    """The results of a sweep store as an xarray Dataset (in memory).
 
     Dimensions: ``direction`` (continuation only), one per axis (coordinates
     in SI with ``units``), then the result dimensions; ``done`` marks the
@@ -423,15 +420,43 @@ def open_sweep(path: str | Path) -> xr.Dataset:
         raise SweepError(f"{path} is not a gearrotor sweep store of format {STORE_FORMAT} "
                          f"(sweep_format = {ds.attrs.get('sweep_format')!r}; a store written "
                          "by another gearrotor version must be computed again)")
-    for name in [n for n in ds.data_vars if str(n).startswith(_PACKED)]:
-        packed = ds[name]
-        index = packed.dims[-1]
-        for i, meta in enumerate(packed.attrs["packed_variables"]):
-            attrs = {k: v for k, v in meta.items() if k != "name"}
-            variable = packed.isel({index: i}, drop=True)
-            variable.attrs = attrs
-            ds[meta["name"]] = variable
-        ds = ds.drop_vars(name)
+    return _split_records(ds)
+
+
+_STATE_ATTRS = {"long_name": "final state of the point (restarts a continuation chain on "
+                             "resume)"}
+
+
+def _split_records(ds: xr.Dataset) -> xr.Dataset:
+    """Replace the record arrays by one variable per field, of its declared dtype.
+
+    Points not done read as the variable's fill value (NaN, -1, False).
+    """
+    variables = {v["name"]: ResultVariable(**{**v, "shape": tuple(v["shape"]),
+                                              "dims": tuple(v["dims"]),
+                                              "labels": tuple(v["labels"])})
+                 for v in json.loads(ds.attrs["schema"])["variables"]}
+    done = ds["done"].values
+    records = [n for n in ds.data_vars if str(n).startswith(_RECORD)]
+    split = {}
+    for name in records:
+        record = ds[name]
+        rows, grid = record.values, record.dims[:-1]
+        for field in record.attrs["record_fields"]:
+            block = rows[..., field["first"]:field["last"]]
+            if field["name"] == "state":
+                split["state"] = xr.Variable((*grid, "state_component"), block, _STATE_ATTRS)
+                continue
+            v = variables[field["name"]]
+            block = block.reshape(rows.shape[:-1] + v.shape)
+            mask = done.reshape(done.shape + (1,) * len(v.shape))
+            with np.errstate(invalid="ignore"):
+                typed = np.where(mask, block, v.fill_value).astype(v.dtype)
+            split[v.name] = xr.Variable((*grid, *v.dims), typed, _variable_attrs(v))
+    ds = ds.drop_vars(records)
+    for name in [*variables, "state"]:
+        if name in split:
+            ds[name] = split[name]
     return ds
 
 
