@@ -15,11 +15,12 @@ Steps:
    (K - w~^2 M + i w~ C) Q = F at the discrete frequency w~ = (2/h) tan(theta/2).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg
 
-from gearrotor.integrate.linear import rigid_split
+from gearrotor.integrate.linear import factor_checked, rigid_split
 from gearrotor.integrate.state import MeshState, classify_regime
 from gearrotor.kernels.layout import (
     REAL_ALPHA_W,
@@ -59,7 +60,7 @@ class ModalBasis:
     amplification: np.ndarray  #: A_i
     input_gain: np.ndarray  #: B_i
     reduced: tuple  #: (E_in, E_out, K_hat, C_hat) of the elastic part
-    condition: float
+    condition: float  #: 1-norm condition number of the eigenvector matrix
 
 
 def modal_basis(problem, *, max_condition=DEFAULT_MAX_CONDITION):
@@ -97,10 +98,16 @@ def modal_basis(problem, *, max_condition=DEFAULT_MAX_CONDITION):
     s = (freq2.max() * freq2.min()) ** 0.25 if freq2.size else 1.0
     a_y = np.block([[np.zeros((n_e, n_e)), s * np.eye(n_e)], [-k_hat / s, -c_hat]])
     lam, vec = np.linalg.eig(a_y)
-    condition = float(np.linalg.cond(vec))
+    try:
+        inverse_all = np.linalg.inv(vec)
+    except np.linalg.LinAlgError:
+        inverse_all = np.full_like(vec, np.nan)
+    # 1-norm condition number from the inverse the projection needs anyway (an SVD for
+    # the 2-norm one costs a third of the eigen-decomposition); cond_1/n <= cond_2 <= n cond_1.
+    condition = float(np.linalg.norm(vec, 1) * np.linalg.norm(inverse_all, 1))
     if not np.isfinite(condition) or condition > max_condition:
         return None, (f"eigenvector matrix of the linear part is ill-conditioned "
-                      f"(cond = {condition:.2e} > max_condition = {max_condition:.1e}): "
+                      f"(cond_1 = {condition:.2e} > max_condition = {max_condition:.1e}): "
                       "near-defective eigenvalues (e.g. a critically damped mode)")
     residual = np.linalg.norm(a_y @ vec - vec * lam) / max(np.linalg.norm(a_y), 1e-300)
     if residual > 1e-8:
@@ -112,7 +119,7 @@ def modal_basis(problem, *, max_condition=DEFAULT_MAX_CONDITION):
     weights = np.where(lam.imag[keep] > 0.0, 2.0, 1.0)
     if 2 * np.sum(weights == 2.0) + np.sum(weights == 1.0) != 2 * n_e:
         return None, "eigenvalues do not form complex-conjugate pairs"
-    inverse = np.linalg.inv(vec)[keep]
+    inverse = inverse_all[keep]
     lam_k = lam[keep]
     vec_k = vec[:, keep]
     out_q = e_out @ vec_k[:n_e]
@@ -132,13 +139,14 @@ def particular_response(problem, basis):
     n_e = k_hat.shape[0]
     f0 = e_in @ problem.mean_force
     if np.any(f0 != 0.0):
-        if np.linalg.cond(k_hat) > 1e13:
+        factors = factor_checked(k_hat, 1e13)
+        if factors is None:
             raise ValueError(
                 "the mean force drives a zero-frequency elastic mode (K singular on the "
                 "elastic subspace): add the reference mesh stiffness k_ref w w^T to K, or "
                 "remove the mean force component along that mode"
             )
-        mean = e_out @ np.linalg.solve(k_hat, f0)
+        mean = e_out @ scipy.linalg.lu_solve(factors, f0, check_finite=False)
     else:
         mean = np.zeros(problem.n_dofs)
     harmonics = []
@@ -146,12 +154,14 @@ def particular_response(problem, basis):
         theta = 2.0 * np.pi / harmonic.period_steps
         w_disc = (2.0 / problem.time_step) * np.tan(0.5 * theta)
         dynamic = k_hat - w_disc**2 * np.eye(n_e) + 1j * w_disc * c_hat
-        if np.linalg.cond(dynamic) > 1e13:
+        factors = factor_checked(dynamic, 1e13)
+        if factors is None:
             raise ValueError(
                 f"harmonics[{i}] (period {harmonic.period_steps} steps) is at a discrete "
                 "resonance of an undamped mode; add damping or change its period"
             )
-        amplitude = e_out @ np.linalg.solve(dynamic, e_in @ harmonic.amplitude)
+        amplitude = e_out @ scipy.linalg.lu_solve(factors, e_in @ harmonic.amplitude,
+                                                  check_finite=False)
         harmonics.append((amplitude, 1j * w_disc * amplitude))
     return mean, harmonics
 
@@ -191,6 +201,8 @@ class ModalPlan:
     rigid_from_state: np.ndarray  #: m_r^-1 Psi_r^T M (n_r, n)
     inputs: np.ndarray  #: (1 + n_friction, n): w, g_k
     psi: np.ndarray  #: (1 + n_friction, n_modes) modal input vectors
+    #: the run-independent arrays of :func:`pack_modal_model` per recorded-DOF tuple
+    packed: dict = field(default_factory=dict, compare=False, repr=False)
 
 
 def modal_plan(problem, basis):
@@ -211,7 +223,26 @@ def _complex_rows(values):
 
 
 def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tables, strides):
-    """The ModalModel arrays for the kernel (``ints``, ``reals`` prepared by the engine)."""
+    """The ModalModel arrays for the kernel (``ints``, ``reals`` prepared by the engine).
+
+    The arrays that depend on the plan and the recorded DOFs only are built once per DOF
+    tuple and kept in ``plan.packed`` (the kernel only reads them): a chaos indicator
+    runs thousands of short integrations of one prepared problem.
+    """
+    dofs = np.asarray(dofs, dtype=np.int64)
+    key = (id(problem), tuple(dofs.tolist()))
+    fixed = plan.packed.get(key)
+    if fixed is None:
+        fixed = plan.packed[key] = _fixed_modal_arrays(problem, plan, dofs)
+    alphas, arrays = fixed
+    reals = reals.copy()
+    reals[REAL_ALPHA_W], reals[REAL_ALPHAV_W] = alphas
+    return ModalModel(ints=ints, reals=reals, hook_params=hook_params, hook_tables=hook_tables,
+                      poincare_strides=np.asarray(strides, dtype=np.int64), **arrays)
+
+
+def _fixed_modal_arrays(problem, plan, dofs):
+    """((alpha_w, alpha'_w), the ModalModel arrays fixed by the plan and ``dofs``)."""
     basis = plan.basis
     split = basis.split
     w = problem.mesh_direction
@@ -220,7 +251,6 @@ def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tabl
     big_b = basis.input_gain
     n_in = plan.inputs.shape[0]
     n_modes = big_a.size
-    dofs = np.asarray(dofs, dtype=np.int64)
     out_w = weights * (w @ basis.out_q)
     out_wv = weights * (w @ basis.out_v)
     modes = np.zeros((N_MODE_ROWS, n_modes))  # unused friction rows stay zero
@@ -235,9 +265,6 @@ def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tabl
     rigid_gain = plan.rigid_in @ plan.inputs.T  # (n_r, n_in)
     chi = np.real((big_b * plan.psi) @ out_w) + 0.25 * h * h * (rigid_out @ rigid_gain)
     chi_rate = np.real((big_b * plan.psi) @ out_wv) + 0.5 * h * (rigid_out @ rigid_gain)
-    reals = reals.copy()
-    reals[REAL_ALPHA_W] = chi[0]
-    reals[REAL_ALPHAV_W] = chi_rate[0]
     friction_chi = np.vstack([chi[1:], chi_rate[1:]])
     # harmonic rows: delta, rate, rigid inputs, recorded q, recorded v
     n_rows = HROW_RIGID + split.n_rigid + 2 * dofs.size
@@ -263,8 +290,7 @@ def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tabl
             record_modes[4 * d + 2 * kind + 1] = row.imag
             record_chi[2 * d + kind] = np.real((big_b * plan.psi) @ row)
     index, table = harmonic_tables(problem)
-    return ModalModel(
-        ints=ints, reals=reals,
+    return (float(chi[0]), float(chi_rate[0])), dict(
         phase_tables=np.vstack([problem.mesh_stiffness, problem.mesh_damping]),
         modes=modes,
         friction_chi=np.ascontiguousarray(friction_chi),
@@ -273,8 +299,6 @@ def pack_modal_model(problem, plan, *, ints, reals, dofs, hook_params, hook_tabl
         harmonic_index=index, harmonic_table=table, harmonic_coef=coef, harmonic_mean=mean,
         record_modes=record_modes, record_chi=record_chi,
         record_rigid=np.ascontiguousarray(split.right[dofs].reshape(dofs.size, split.n_rigid)),
-        hook_params=hook_params, hook_tables=hook_tables,
-        poincare_strides=np.asarray(strides, dtype=np.int64),
     )
 
 

@@ -55,7 +55,7 @@ def prepare(problem, *, method="kernel", max_condition=_eigen.DEFAULT_MAX_CONDIT
         defective or ill-conditioned eigenvectors; non-symmetric M);
         ``"dense"``: the compiled dense kernel; ``"reference"``: the NumPy reference.
     max_condition
-        Largest accepted condition number of the eigenvector matrix [-].
+        Largest accepted 1-norm condition number of the eigenvector matrix [-].
     """
     if isinstance(problem, PreparedProblem):
         return problem

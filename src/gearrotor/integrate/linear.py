@@ -13,9 +13,13 @@ Because the split is a change of basis of the first-order state, the trapezoidal
 the split system is the trapezoidal rule on the full system.
 """
 
+import hashlib
+import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 
 @dataclass(frozen=True)
@@ -42,13 +46,40 @@ def _null_space(blocks, rtol):
     return vt[rank:].T
 
 
+#: Splits of the last few matrix triples: the modal basis and the static equilibrium of
+#: one problem need the same split (three SVDs), e.g. at every point of a sweep.
+_SPLITS: OrderedDict[bytes, RigidSplit] = OrderedDict()
+_SPLITS_KEPT = 4
+
+
 def rigid_split(mass, damping, stiffness, *, rtol=1e-10):
     """Rigid-body modes (K phi = C phi = 0) of M q'' + C q' + K q = f and their complement.
 
     The null spaces are computed in mass-scaled coordinates (D = diag(M)^-1/2) with the
     damping scaled by sqrt(||D K D||), so that translations and rotations of very different
     units compare fairly; ``rtol`` is relative to the largest singular value.
+
+    The result of bitwise-equal inputs is remembered (the last few; its arrays are
+    read-only), since a problem's modal basis and its static equilibrium both need it.
     """
+    arrays = [np.ascontiguousarray(a, dtype=float) for a in (mass, damping, stiffness)]
+    digest = hashlib.blake2b(repr((rtol, arrays[0].shape)).encode(), digest_size=20)
+    for a in arrays:
+        digest.update(a.data)
+    key = digest.digest()
+    if key in _SPLITS:
+        _SPLITS.move_to_end(key)
+        return _SPLITS[key]
+    split = _rigid_split(*arrays, rtol=rtol)
+    for a in (split.right, split.left, split.rigid_mass, split.elastic_basis, split.projector):
+        a.setflags(write=False)
+    _SPLITS[key] = split
+    while len(_SPLITS) > _SPLITS_KEPT:
+        _SPLITS.popitem(last=False)
+    return split
+
+
+def _rigid_split(mass, damping, stiffness, *, rtol):
     n = mass.shape[0]
     d = 1.0 / np.sqrt(np.abs(np.diag(mass)))
     k_scaled = d[:, None] * stiffness * d[None, :]
@@ -91,3 +122,21 @@ def unstable_modes(mass, damping, stiffness, *, tol=1e-9):
     scale = max(np.max(np.abs(lam)), 1e-300)
     unstable = lam.real > tol * scale
     return int(np.sum(unstable)), float(np.max(lam.real))
+
+
+def factor_checked(matrix, max_condition):
+    """LU factors of a square ``matrix`` for :func:`scipy.linalg.lu_solve`, or None when
+    its 1-norm condition number exceeds ``max_condition`` (LAPACK ``gecon`` estimate).
+
+    One factorisation serves the singularity check and the solves; a 2-norm condition
+    number (``np.linalg.cond``) would cost an SVD on top.
+    """
+    matrix = np.asarray(matrix)
+    with warnings.catch_warnings():  # an exactly singular matrix: rcond = 0 below
+        warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+        lu, piv = scipy.linalg.lu_factor(matrix, check_finite=False)
+    gecon = scipy.linalg.get_lapack_funcs("gecon", (lu,))
+    rcond, info = gecon(lu, np.linalg.norm(matrix, 1), norm="1")
+    if info != 0 or not rcond * max_condition >= 1.0:
+        return None
+    return lu, piv

@@ -1,8 +1,9 @@
 """Nonlinear static equilibrium of the problem (initial condition for a run)."""
 
 import numpy as np
+import scipy.linalg
 
-from gearrotor.integrate.linear import rigid_split
+from gearrotor.integrate.linear import factor_checked, rigid_split
 from gearrotor.integrate.newmark import solve_mesh_step
 from gearrotor.integrate.state import evaluate_hook, initial_state
 from gearrotor.kernels.layout import REGIME_NONE, REGIME_SEPARATED
@@ -54,14 +55,15 @@ def static_equilibrium(problem, *, mean_force=None, phase="mean", step=0, max_it
                          f"got {phase!r}")
     split = rigid_split(problem.mass, problem.damping, problem.stiffness)
     basis = split.elastic_basis
-    k_elastic = basis.T @ problem.stiffness @ basis
-    if np.linalg.cond(k_elastic) > 1e14:
+    factors = factor_checked(basis.T @ problem.stiffness @ basis, 1e14)
+    if factors is None:
         raise ValueError(
             "the stiffness matrix is singular on the elastic subspace: the static problem "
             "has no unique solution; add k_ref w w^T to K or support the structure")
 
     def elastic_solve(load):
-        return basis @ np.linalg.solve(k_elastic, basis.T @ (split.projector @ load))
+        return basis @ scipy.linalg.lu_solve(factors, basis.T @ (split.projector @ load),
+                                             check_finite=False)
 
     w = problem.mesh_direction
     k_ref = problem.reference_stiffness
