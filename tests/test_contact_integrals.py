@@ -92,3 +92,35 @@ def test_bad_integrals_option():
         mesh_state(deflection=0.0, deflection_rate=0.0, phase_index=0, tables=gp.tables,
                    parameters=gp.parameters, options=gp.options, speed=gp.speed,
                    viscosity=gp.viscosity, integrals="fortran")
+
+
+@pytest.mark.parametrize("always, k0", [(False, 0.0), (True, 0.0), (False, 3e8), (True, 3e8)])
+def test_hook_chain_compiled_equals_python(always, k0):
+    """The compiled chain of hook states is bitwise the Python loop, through every branch.
+
+    Deflections straddle ±b_eff (both flanks and separation), loads of both signs, zero and
+    non-zero thermal thickening, and a state without history (k = 0) or with one.
+    """
+    from gearrotor.kernels.replay import hook_chain
+    from gearrotor.system.coupling import _hook_chain_python
+
+    rng = np.random.default_rng(7)
+    n, b_n = 4000, 50e-6
+    d_prev = rng.uniform(-3 * b_n, 3 * b_n, n)
+    r_prev = rng.normal(0.0, 1e-3, n)
+    p_prev = rng.normal(0.0, 1e4, n)
+    e_loaded = np.where(rng.random(n) < 0.2, 0.0, rng.uniform(0.0, 2e-6, n))
+    b_loaded = b_n - rng.uniform(0.0, 2e-6, n)
+    e_unloaded = rng.uniform(0.0, 1e-6, n)
+    b_unloaded = b_n - rng.uniform(0.0, 1e-6, n)
+    k_table = rng.uniform(2e8, 6e8, n)
+    c_table = rng.uniform(1e3, 5e3, n)
+    state0 = np.array([1e-6, k0, b_n, 2e3])
+    args = (d_prev, r_prev, p_prev, e_loaded, b_loaded, e_unloaded, b_unloaded, k_table,
+            c_table, state0, b_n, always)
+    side_ref, fm_ref = _hook_chain_python(*args)
+    side, fm = hook_chain(*args)
+    assert set(np.unique(side_ref)) == {-1, 0, 1}
+    assert np.any((side_ref * p_prev > 0) & (side_ref * fm_ref > 0))  # thermal branch taken
+    assert np.array_equal(side, side_ref)
+    assert np.array_equal(fm.view(np.int64), fm_ref.view(np.int64))
