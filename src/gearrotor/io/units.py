@@ -28,7 +28,9 @@ from __future__ import annotations
 import difflib
 import functools
 import math
+import os
 import re
+import shutil
 import tokenize
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -51,7 +53,24 @@ __all__ = [
     "ureg",
 ]
 
-ureg = pint.UnitRegistry()
+def _registry() -> pint.UnitRegistry:
+    """Pint's default registry, its parsed definitions cached on disk when possible.
+
+    Parsing the definition file takes ~0.3 s at every start of the command and of every
+    sweep worker process; Pint's cache (``cache_folder``: ``~/.cache/gearrotor/pint``, next
+    to the compiled kernels) takes that to ~0.05 s.  A cache
+    that cannot be read or written (read-only home, a file half-written by a process
+    killed while it wrote) falls back to parsing, with the same registry, and is removed.
+    """
+    folder = os.path.join(os.path.expanduser("~"), ".cache", "gearrotor", "pint")
+    try:
+        return pint.UnitRegistry(cache_folder=folder)
+    except Exception:  # any failure of the cache: parse the definitions instead
+        shutil.rmtree(folder, ignore_errors=True)  # rebuilt by the next start
+        return pint.UnitRegistry()
+
+
+ureg = _registry()
 """The package's one unit registry (Pint); ``rev`` and ``rps`` added."""
 ureg.define("rev = revolution")
 ureg.define("rps = revolution / second")
