@@ -1,7 +1,7 @@
 """Wall time of the example's bifurcation diagram on the local Dask cluster, 1 and 2 workers.
 
     python bench/sweep.py [--speeds 1000:20000:300] [--transient 300] [--record 200]
-                          [--no-lyapunov] [--workers 1,2]
+                          [--no-lyapunov] [--workers 1,2] [--repeat 3]
 
 The sweep of the sweep issue: 300 speeds from 1000 to 20 000 rpm, 300 transient + 200
 recorded mesh periods per point, the default steps per mesh period, the full mesh
@@ -10,17 +10,23 @@ Lyapunov exponent (``--no-lyapunov``: the 0-1 test and the section analysis only
 cannot classify a non-chaotic point from 200 mesh periods).  The points are independent
 (each from the static equilibrium) so that they spread over the workers; a continuation
 chain would run on one worker.  Each run starts and stops its own local cluster, which is
-part of the wall time; the stores go to a temporary directory.  Prints the wall time per
-worker count, the speed-up against one worker measured in the same process, and the
-identity of the stores (the results do not depend on the worker count), and the
-machine's own ceiling for a 2-worker speed-up: the compiled integration alone in one
-process against two such processes at once.
+part of the wall time; the stores go to a temporary directory.
+
+The worker counts run one after the other, ``--repeat`` times (1, 2, 1, 2, ...: this
+machine is shared and its speed drifts from minute to minute, so a single pair of runs
+can be off by 10 % either way).  Printed: every run's wall time and the speed-up against
+the 1-worker run of the same repetition; the median over the repetitions of the wall
+time and of the speed-up; the identity of all the stores (the results do not depend on
+the worker count); and, per repetition, the machine's own ceiling for a 2-worker
+speed-up: the compiled integration alone in one process against two such processes at
+once.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -90,6 +96,8 @@ def main() -> None:
     parser.add_argument("--record", type=int, default=200)
     parser.add_argument("--no-lyapunov", dest="lyapunov", action="store_false")
     parser.add_argument("--workers", default="1,2")
+    parser.add_argument("--repeat", type=int, default=3,
+                        help="repetitions of the worker counts (default 3; the medians)")
     args = parser.parse_args()
     start, stop, count = args.speeds.split(":")
     speeds = np.linspace(float(start), float(stop), int(count)) * math.pi / 30
@@ -99,40 +107,59 @@ def main() -> None:
         record=args.record, with_lyapunov=args.lyapunov)
     plan = SweepPlan((SweepAxis("operating.speed", tuple(speeds), unit="rad/s"),))
     counts = [int(w) for w in args.workers.split(",")]
-    times, stores, client_cpu = {}, {}, {}
+    times: dict[int, list[float]] = {w: [] for w in counts}
+    client_cpu: dict[int, list[float]] = {w: [] for w in counts}
+    ceilings, stores = [], []
     with tempfile.TemporaryDirectory() as tmp:
         # Compile or load the kernels once, outside the timed runs.
         gear_sweep.gear_rotor_point(config, {}, None, options=gear_sweep.GearSweepOptions(
             steps_per_mesh_period=options.steps_per_mesh_period, transient=1, record=1))
-        for workers in counts:
-            store = Path(tmp) / f"w{workers}.zarr"
-            times[workers], client_cpu[workers] = run(config, plan, options, workers, store)
-            stores[workers] = open_sweep(store).load()
+        for repetition in range(args.repeat):
+            for workers in counts:
+                store = Path(tmp) / f"r{repetition}-w{workers}.zarr"
+                wall, cpu = run(config, plan, options, workers, store)
+                times[workers].append(wall)
+                client_cpu[workers].append(cpu)
+                stores.append(open_sweep(store).load())
+            single, pair = machine_scaling()
+            ceilings.append(pair / single)
         steps = len(speeds) * (args.transient + args.record) * options.steps_per_mesh_period
         print(f"\n{len(speeds)} speeds, {args.transient} + {args.record} mesh periods, "
               f"{options.steps_per_mesh_period} steps per mesh period "
               f"({steps:.3g} steps), Lyapunov {'on' if args.lyapunov else 'off'}")
-        print("| workers | wall [s] | points/s | speed-up vs 1 worker | client CPU [s] | "
-              "target 60 s |")
-        print("|---|---|---|---|---|---|")
+        print("| repetition | workers | wall [s] | points/s | speed-up vs 1 worker | "
+              "client CPU [s] | machine ceiling (2 processes / 1) |")
+        print("|---|---|---|---|---|---|---|")
         base = times.get(1)
+        for r in range(args.repeat):
+            for workers in counts:
+                t = times[workers][r]
+                ratio = f"{base[r] / t:.2f}x" if base else "-"
+                print(f"| {r + 1} | {workers} | {t:.1f} | {len(speeds) / t:.2f} | {ratio} | "
+                      f"{client_cpu[workers][r]:.1f} | {ceilings[r]:.2f}x |")
+        print(f"\nmedian of {args.repeat} repetition(s):")
         for workers in counts:
-            t = times[workers]
-            ratio = f"{base / t:.2f}x" if base else "-"
-            print(f"| {workers} | {t:.1f} | {len(speeds) / t:.2f} | {ratio} | "
-                  f"{client_cpu[workers]:.1f} | {'met' if t <= 60 else 'not met'} |")
-        labels = stores[counts[0]]["classification"].values
+            wall = statistics.median(times[workers])
+            line = f"  {workers} worker(s): wall {wall:.1f} s"
+            if workers == 2:
+                line += f" (target 60 s: {'met' if wall <= 60 else 'not met'})"
+            if base and workers != 1:
+                speedup = statistics.median(b / t for b, t in zip(base, times[workers],
+                                                                   strict=True))
+                line += (f", speed-up vs 1 worker {speedup:.2f}x (target 1.8x: "
+                         f"{'met' if speedup >= 1.8 else 'not met'})")
+            print(line)
+        print(f"  machine ceiling: {statistics.median(ceilings):.2f}x (the compiled "
+              "integration in two processes at once against one alone: no sweep can scale "
+              "better from 1 to 2 workers here)")
+        labels = stores[0]["classification"].values
         print("classes: " + ", ".join(f"{name} {int(np.count_nonzero(labels == i))}"
                                       for i, name in enumerate(gear_sweep.LABELS)
                                       if np.any(labels == i)))
-        single, pair = machine_scaling()
-        print(f"machine ceiling: one kernel process {single:.3g} steps/s, two together "
-              f"{pair:.3g} steps/s in all: {pair / single:.2f}x (no sweep can scale better "
-              "from 1 to 2 workers here)")
-        first = stores[counts[0]]
-        same = all(first[name].values.tobytes() == stores[w][name].values.tobytes()
-                   for w in counts[1:] for name in first.data_vars)
-        print(f"stores identical across worker counts: {same}")
+        first = stores[0]
+        same = all(first[name].values.tobytes() == other[name].values.tobytes()
+                   for other in stores[1:] for name in first.data_vars)
+        print(f"stores identical across worker counts and repetitions: {same}")
 
 
 if __name__ == "__main__":
