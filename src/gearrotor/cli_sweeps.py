@@ -463,8 +463,8 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
         while store.with_name(f"{STORE_NAME}.stale-{n}").exists():
             n += 1
         stale = store.rename(store.with_name(f"{STORE_NAME}.stale-{n}"))
-        click.echo(f"note: {store} holds another sweep ({err}); kept as {stale}, computing "
-                   "the diagram again", err=True)
+        click.echo(f"note: {store} cannot be resumed ({err.reason}); kept as {stale}, "
+                   "computing the diagram again", err=True)
         return run()
 
 

@@ -139,7 +139,12 @@ class StoreMismatchError(SweepError):
     Raised by :func:`open_store` with ``resume`` for a directory that is not a sweep store,
     a store of another ``sweep_format``, one whose creation was interrupted, or one of a
     different sweep (configuration, plan, schema or code version).  Nothing is changed.
+    ``reason`` says why in a few words, without the advice of the message.
     """
+
+    def __init__(self, message: str, reason: str) -> None:
+        super().__init__(message)
+        self.reason = reason
 
 
 def _record_fields(schema: ResultSchema) -> dict[str, list[tuple[str, int, int]]]:
@@ -377,24 +382,28 @@ def open_store(path: str | Path, plan: SweepPlan, schema: ResultSchema, *, confi
     try:
         group = zarr.open_group(zarr.storage.LocalStore(path), mode="r+", zarr_format=3)
     except (FileNotFoundError, ValueError, zarr.errors.BaseZarrError) as err:
+        reason = f"it is not a sweep store ({err})"
         raise StoreMismatchError(f"{path} exists but is not a sweep store ({err}): choose "
-                                 "another output path (-o)") from None
+                                 "another output path (-o)", reason) from None
     stored = dict(group.attrs)
     if stored.get("sweep_format") != STORE_FORMAT:
+        reason = (f"it is a store of format {stored.get('sweep_format')!r}, this version "
+                  f"writes format {STORE_FORMAT}")
         raise StoreMismatchError(f"{path} is not a gearrotor sweep store of format "
                                  f"{STORE_FORMAT} (sweep_format = "
                                  f"{stored.get('sweep_format')!r}): choose another output "
-                                 "path (-o)")
+                                 "path (-o)", reason)
     if "sweep_hash" not in stored:
         raise StoreMismatchError(f"{path} was not completely created (the run creating it "
-                                 "stopped): delete it and start again")
+                                 "stopped): delete it and start again",
+                                 "its creation was interrupted")
     if stored["sweep_hash"] != parts["sweep_hash"]:
+        differences = "; ".join(_describe_differences(stored, parts))
         raise StoreMismatchError(
-            f"cannot resume {path}: it holds a different sweep — "
-            + "; ".join(_describe_differences(stored, parts))
-            + ". Write this sweep to a new output path (-o) and drop --resume, or resume with "
-              "the stored sweep's configuration (its 'configuration' attribute), plan and point "
-              "function")
+            f"cannot resume {path}: it holds a different sweep — {differences}. Write this "
+            "sweep to a new output path (-o) and drop --resume, or resume with the stored "
+            "sweep's configuration (its 'configuration' attribute), plan and point function",
+            f"it holds a different sweep: {differences}")
     store = SweepStore(path, plan, schema, group)
     store._acquire()
     return store
