@@ -19,7 +19,11 @@ the 1-worker run of the same repetition; the median over the repetitions of the 
 time and of the speed-up; the identity of all the stores (the results do not depend on
 the worker count); and, per repetition, the machine's own ceiling for a 2-worker
 speed-up: the compiled integration alone in one process against two such processes at
-once.
+once.  Also printed, beside the targets (which are on the wall time): the fixed part of
+each run (its wall time less the time between the first and the last point written:
+starting and stopping the cluster, the first point of each worker) and the speed-up of
+the time between the first and the last point written (with 2 workers the first two
+points finish together, which flatters this ratio by about 1/N: 0.3 % at 300 points).
 """
 
 from __future__ import annotations
@@ -44,14 +48,16 @@ from gearrotor.parallel.executor import run_sweep
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "caes_expander.toml"
 
 
-def run(config, plan, options, workers: int, store: Path) -> tuple[float, float]:
-    """(wall time, CPU time of this client process: scheduler, writer, progress) [s]."""
+def run(config, plan, options, workers: int, store: Path) -> tuple[float, float, float]:
+    """(wall time, CPU time of this client process: scheduler, writer, progress, and the
+    time between the first and the last point written) [s]."""
     started, cpu = time.perf_counter(), time.process_time()
-    run_sweep(plan, gear_sweep.point_function(options), config,
-              gear_sweep.gear_sweep_schema(config, options), store_path=store,
-              executor="local", workers=workers, progress=True,
-              code_version=gear_sweep.code_version(options))
-    return time.perf_counter() - started, time.process_time() - cpu
+    done = run_sweep(plan, gear_sweep.point_function(options), config,
+                     gear_sweep.gear_sweep_schema(config, options), store_path=store,
+                     executor="local", workers=workers, progress=True,
+                     code_version=gear_sweep.code_version(options))
+    return (time.perf_counter() - started, time.process_time() - cpu,
+            done.last_written - done.first_written)
 
 
 _SCALING_JOB = """
@@ -109,6 +115,7 @@ def main() -> None:
     counts = [int(w) for w in args.workers.split(",")]
     times: dict[int, list[float]] = {w: [] for w in counts}
     client_cpu: dict[int, list[float]] = {w: [] for w in counts}
+    phase: dict[int, list[float]] = {w: [] for w in counts}  # first to last point written
     ceilings, stores = [], []
     with tempfile.TemporaryDirectory() as tmp:
         # Compile or load the kernels once, outside the timed runs.
@@ -117,9 +124,10 @@ def main() -> None:
         for repetition in range(args.repeat):
             for workers in counts:
                 store = Path(tmp) / f"r{repetition}-w{workers}.zarr"
-                wall, cpu = run(config, plan, options, workers, store)
+                wall, cpu, points = run(config, plan, options, workers, store)
                 times[workers].append(wall)
                 client_cpu[workers].append(cpu)
+                phase[workers].append(points)
                 stores.append(open_sweep(store).load())
             single, pair = machine_scaling()
             ceilings.append(pair / single)
@@ -128,15 +136,18 @@ def main() -> None:
               f"{options.steps_per_mesh_period} steps per mesh period "
               f"({steps:.3g} steps), Lyapunov {'on' if args.lyapunov else 'off'}")
         print("| repetition | workers | wall [s] | points/s | speed-up vs 1 worker | "
-              "client CPU [s] | machine ceiling (2 processes / 1) |")
-        print("|---|---|---|---|---|---|---|")
-        base = times.get(1)
+              "client CPU [s] | fixed part [s] | speed-up of the points' phase | "
+              "machine ceiling (2 processes / 1) |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        base, base_phase = times.get(1), phase.get(1)
         for r in range(args.repeat):
             for workers in counts:
                 t = times[workers][r]
                 ratio = f"{base[r] / t:.2f}x" if base else "-"
+                phase_ratio = f"{base_phase[r] / phase[workers][r]:.2f}x" if base else "-"
                 print(f"| {r + 1} | {workers} | {t:.1f} | {len(speeds) / t:.2f} | {ratio} | "
-                      f"{client_cpu[workers][r]:.1f} | {ceilings[r]:.2f}x |")
+                      f"{client_cpu[workers][r]:.1f} | {t - phase[workers][r]:.1f} | "
+                      f"{phase_ratio} | {ceilings[r]:.2f}x |")
         print(f"\nmedian of {args.repeat} repetition(s):")
         for workers in counts:
             wall = statistics.median(times[workers])
@@ -148,6 +159,11 @@ def main() -> None:
                                                                    strict=True))
                 line += (f", speed-up vs 1 worker {speedup:.2f}x (target 1.8x: "
                          f"{'met' if speedup >= 1.8 else 'not met'})")
+                points = statistics.median(b / t for b, t in zip(base_phase, phase[workers],
+                                                                 strict=True))
+                line += (f"; between the first and the last point written (without the "
+                         f"fixed part: cluster start and stop, first point per worker) "
+                         f"{points:.2f}x")
             print(line)
         print(f"  machine ceiling: {statistics.median(ceilings):.2f}x (the compiled "
               "integration in two processes at once against one alone: no sweep can scale "

@@ -195,6 +195,12 @@ def test_local_cluster_equals_serial(reference, tmp_path):
     assert_identical(open_sweep(path), open_sweep(reference[0]))
     history = run_history(path)
     assert history[-1]["status"] == "complete" and history[-1]["points_computed"] == 32
+    # The times of the first and the last write bracket the points' computation.
+    assert 0.0 < run.first_written < run.last_written < run.elapsed
+    assert history[-1]["first_written_s"] == round(run.first_written, 3)
+    again = run_sweep(make_plan(), duffing_point, base_config(), SCHEMA, store_path=path,
+                      executor="local", workers=2, progress=False, resume=True)
+    assert again.n_computed == 0 and again.first_written is None and again.last_written is None
 
 
 def _kill_script(store: Path, log: Path, delay: float, resume: bool, executor: str) -> str:

@@ -116,6 +116,11 @@ class SweepRun:
         ``"serial"``, ``"local"`` or the scheduler address.
     workers : int
         Worker processes used (1 for serial).
+    first_written, last_written : float or None
+        Time from the start of the run to the first and to the last point written [s]
+        (None when no point was computed): ``elapsed - (last_written - first_written)``
+        is the time that did not go into computing points one after the other (starting
+        and stopping a local cluster, the first point of each worker).
     """
 
     store_path: Path
@@ -125,11 +130,14 @@ class SweepRun:
     elapsed: float
     executor: str
     workers: int
+    first_written: float | None = None
+    last_written: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         return {"store": str(self.store_path), "points": self.n_points,
                 "computed": self.n_computed, "skipped": self.n_skipped,
-                "elapsed_s": self.elapsed, "executor": self.executor, "workers": self.workers}
+                "elapsed_s": self.elapsed, "executor": self.executor, "workers": self.workers,
+                "first_written_s": self.first_written, "last_written_s": self.last_written}
 
 
 def compute_point(point_fn: PointFunction, config: Config, schema: ResultSchema,
@@ -194,15 +202,22 @@ def _raise_failure(failure: PointFailure, store: SweepStore) -> None:
 class _Progress:
     """Points done / total on stderr (tqdm: rate and ETA), or nothing."""
 
-    def __init__(self, total: int, initial: int, enabled: bool, label: str) -> None:
+    def __init__(self, total: int, initial: int, enabled: bool, label: str,
+                 started: float) -> None:
         from tqdm import tqdm
 
         self.bar = tqdm(total=total, initial=initial, unit="point", desc=label, file=sys.stderr,
                         disable=not enabled, dynamic_ncols=True, smoothing=0.05)
         self.count = 0  # points written by this run
+        self.started = started  # time.perf_counter() at the start of the run
+        self.first: float | None = None  # seconds from started to the first write
+        self.last: float | None = None  # ... and to the last
 
     def update(self) -> None:
         self.count += 1
+        self.last = time.perf_counter() - self.started
+        if self.first is None:
+            self.first = self.last
         self.bar.update(1)
 
     def close(self) -> None:
@@ -403,7 +418,7 @@ def run_sweep(plan: SweepPlan, point_fn: PointFunction, config: Config, schema: 
         pending = list(_pending(plan, store))
         skipped = plan.n_points - sum(len(chain) for chain, _ in pending)
         bar = _Progress(plan.n_points, skipped, progress and bool(pending),
-                        f"sweep {Path(store_path).name}")
+                        f"sweep {Path(store_path).name}", clock)
         stack.callback(bar.close)
         entry["points_done_before"] = skipped
         store.record_run(entry | {"status": "running"})
@@ -427,6 +442,9 @@ def run_sweep(plan: SweepPlan, point_fn: PointFunction, config: Config, schema: 
             entry |= {"finished": datetime.now(UTC).isoformat(timespec="seconds"),
                       "elapsed_s": round(time.perf_counter() - clock, 3),
                       "points_computed": bar.count, "workers": used}
+            if bar.first is not None:
+                entry |= {"first_written_s": round(bar.first, 3),
+                          "last_written_s": round(bar.last, 3)}
             store.record_run(entry, replace_last=True)
     return SweepRun(Path(store_path), plan.n_points, bar.count, skipped,
-                    time.perf_counter() - clock, executor, used)
+                    time.perf_counter() - clock, executor, used, bar.first, bar.last)
