@@ -203,6 +203,28 @@ def test_local_cluster_equals_serial(reference, tmp_path):
     assert again.n_computed == 0 and again.first_written is None and again.last_written is None
 
 
+class _Unloadable:
+    """Pickles, but cannot be unpickled (a point function the workers cannot set up)."""
+
+    def __setstate__(self, state):
+        raise RuntimeError("not here")
+
+
+def test_point_function_the_workers_cannot_load(tmp_path):
+    """A point function that fails to unpickle on the workers stops the sweep at once.
+
+    Why: the function, configuration and schema reach the workers as one shared task;
+    its failure must say so (SweepPointError), not surface as a Dask internal error.
+    """
+    unloadable = _Unloadable()
+    unloadable.__dict__["x"] = 1  # a state, so that __setstate__ runs on unpickling
+    with pytest.raises(SweepPointError, match="could not be set up on the Dask workers"):
+        run_sweep(make_plan(), functools.partial(duffing_point, log=unloadable), base_config(),
+                  SCHEMA, store_path=tmp_path / "u.zarr", executor="local", workers=2,
+                  progress=False)
+    assert not open_sweep(tmp_path / "u.zarr").done.values.any()
+
+
 def _kill_script(store: Path, log: Path, delay: float, resume: bool, executor: str) -> str:
     args = json.dumps({"store": str(store), "log": str(log), "delay": delay, "resume": resume,
                        "executor": executor})

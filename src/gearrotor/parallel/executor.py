@@ -248,7 +248,7 @@ def _compute_shared(shared: tuple, *args, **inputs) -> PointOutcome:
 
 def _run_dask(client, plan, point_fn, config, schema, store, pending, progress,
               retries: int) -> None:
-    from distributed import KilledWorker, as_completed
+    from distributed import KilledWorker, as_completed, wait
 
     token = uuid.uuid4().hex[:10]
     # The point function, configuration and schema reach each worker once, as the result
@@ -256,6 +256,18 @@ def _run_dask(client, plan, point_fn, config, schema, store, pending, progress,
     # if the worker holding it dies), instead of once per point.
     shared = client.submit(_shared, point_fn, config, schema, key=f"gearrotor-shared-{token}",
                            pure=False)
+    # On every worker before the points are submitted: the scheduler places a task only on
+    # workers that hold its inputs, and the points must spread (a chain head, a short
+    # independent sweep).  Still a task's result: a lost copy is fetched or recomputed.
+    wait(shared)
+    if shared.status != "finished":
+        try:
+            shared.result()
+        except Exception as err:  # e.g. a point function the workers cannot unpickle
+            raise SweepPointError(
+                f"the point function, configuration and schema could not be set up on the "
+                f"Dask workers ({type(err).__name__}: {err}); nothing was computed") from err
+    client.replicate([shared])
     completed = as_completed()
     where = {}
     for chain, start in pending:
