@@ -110,6 +110,55 @@ def test_write_point_and_resume(tmp_path, config_text):
     assert run_history(path) == [{"started": "now"}]
 
 
+def test_a_row_without_done_reads_as_not_done(tmp_path, config_text):
+    """A kill between a point's record row and its done flag leaves it not done, in full.
+
+    Why: the row and ``done`` are two chunk writes; open_sweep must show such a point as
+    never computed (fill values, state included), as resume treats it.
+    """
+    path = tmp_path / "s.zarr"
+    with open_store(path, make_plan(), SCHEMA, config_text=config_text) as store:
+        values, state = SCHEMA.normalise(*_values(1.0), where="t")
+        store.write_point((0, 0, 0), values, state)
+        # The row of point (0, 1, 0) written, then the process killed before done.
+        store._arrays["_record_float64"][(0, 1, 0)] = store._arrays["_record_float64"][
+            (0, 0, 0)]
+    ds = open_sweep(path)
+    assert ds.done.values[0, 0, 0] and not ds.done.values[0, 1, 0]
+    assert ds.film.values[0, 0, 0] == 1e-6 and np.isnan(ds.film.values[0, 1, 0])
+    assert ds.label.values[0, 1, 0] == -1 and np.isnan(ds.state.values[0, 1, 0]).all()
+    assert ds.state.values[0, 0, 0].tolist() == [1.0, -1.0, 0.5]
+
+
+def test_every_dtype_and_shape_round_trips(tmp_path, config_text):
+    """Each declared dtype and shape comes back exactly (int64 beyond 2**53 included).
+
+    Why: a point is one float64 row (int64 in a row of its own); the split in open_sweep
+    must give back the declared dtype, dims and bits.
+    """
+    schema = ResultSchema((
+        ResultVariable("grid", (2, 3), ("a", "b"), dtype="float32"),
+        ResultVariable("big", dtype="int64"), ResultVariable("counts", (3,), ("b",), dtype="int32"),
+        ResultVariable("flag", dtype="bool"), ResultVariable("small", dtype="int16"),
+    ), state_size=2)
+    values = {"grid": np.arange(6, dtype=np.float32).reshape(2, 3) / 7, "big": 2**62 + 1,
+              "counts": np.array([2**31 - 1, -5, 0]), "flag": True, "small": -300}
+    path = tmp_path / "s.zarr"
+    with open_store(path, make_plan(), schema, config_text=config_text) as store:
+        store.write_point((1, 2, 1), *schema.normalise(values, [3.0, 4.0], where="t"))
+    ds = open_sweep(path)
+    point = ds.isel(direction=1, speed=2, viscosity=1)
+    assert ds.grid.dims == ("direction", "speed", "viscosity", "a", "b")
+    for name, expected in values.items():
+        got = point[name].values
+        assert got.dtype == np.dtype(schema.variables[[v.name for v in schema.variables]
+                                                      .index(name)].dtype), name
+        assert np.array_equal(got, np.asarray(expected).astype(got.dtype)), name
+    other = ds.isel(direction=0, speed=0, viscosity=0)
+    assert other.big.values == -1 and not other.flag.values and other.small.values == -1
+    assert np.isnan(other.grid.values).all() and (other.counts.values == -1).all()
+
+
 def test_refuses_to_overwrite(tmp_path, config_text):
     """An existing path is never overwritten without resume, store or not.
 
@@ -216,6 +265,17 @@ def test_incomplete_store_is_refused(tmp_path, config_text):
     group.attrs.update(attrs)
     with pytest.raises(SweepError, match="was not completely created.*delete it"):
         open_store(path, make_plan(), SCHEMA, config_text=config_text, resume=True)
+
+
+def test_store_mismatch_error_pickles_with_its_reason(tmp_path, config_text):
+    """StoreMismatchError keeps its message and reason through pickle (Dask, processes)."""
+    import pickle
+
+    from gearrotor.io.store import StoreMismatchError
+
+    err = StoreMismatchError("cannot resume s.zarr: ...", "it holds a different sweep")
+    back = pickle.loads(pickle.dumps(err))
+    assert str(back) == str(err) and back.reason == err.reason
 
 
 def test_open_sweep_refuses_other_stores(tmp_path):

@@ -146,6 +146,9 @@ class StoreMismatchError(SweepError):
         super().__init__(message)
         self.reason = reason
 
+    def __reduce__(self):
+        return type(self), (str(self), self.reason)
+
 
 def _record_fields(schema: ResultSchema) -> dict[str, list[tuple[str, int, int]]]:
     """Record array name -> its fields (variable name or ``"state"``, first, last + 1 column).
@@ -454,7 +457,9 @@ def _split_records(ds: xr.Dataset) -> xr.Dataset:
         for field in record.attrs["record_fields"]:
             block = rows[..., field["first"]:field["last"]]
             if field["name"] == "state":
-                split["state"] = xr.Variable((*grid, "state_component"), block, _STATE_ATTRS)
+                split["state"] = xr.Variable((*grid, "state_component"),
+                                             np.where(done[..., None], block, np.nan),
+                                             _STATE_ATTRS)
                 continue
             v = variables[field["name"]]
             block = block.reshape(rows.shape[:-1] + v.shape)
