@@ -14,6 +14,7 @@ the split system is the trapezoidal rule on the full system.
 """
 
 import hashlib
+import threading
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -50,6 +51,7 @@ def _null_space(blocks, rtol):
 #: one problem need the same split (three SVDs), e.g. at every point of a sweep.
 _SPLITS: OrderedDict[bytes, RigidSplit] = OrderedDict()
 _SPLITS_KEPT = 4
+_SPLITS_LOCK = threading.Lock()
 
 
 def rigid_split(mass, damping, stiffness, *, rtol=1e-10):
@@ -67,15 +69,17 @@ def rigid_split(mass, damping, stiffness, *, rtol=1e-10):
     for a in arrays:
         digest.update(a.data)
     key = digest.digest()
-    if key in _SPLITS:
-        _SPLITS.move_to_end(key)
-        return _SPLITS[key]
+    with _SPLITS_LOCK:  # workers of an existing Dask cluster may run several threads
+        if key in _SPLITS:
+            _SPLITS.move_to_end(key)
+            return _SPLITS[key]
     split = _rigid_split(*arrays, rtol=rtol)
     for a in (split.right, split.left, split.rigid_mass, split.elastic_basis, split.projector):
         a.setflags(write=False)
-    _SPLITS[key] = split
-    while len(_SPLITS) > _SPLITS_KEPT:
-        _SPLITS.popitem(last=False)
+    with _SPLITS_LOCK:
+        _SPLITS[key] = split
+        while len(_SPLITS) > _SPLITS_KEPT:
+            _SPLITS.popitem(last=False)
     return split
 
 
@@ -135,6 +139,8 @@ def factor_checked(matrix, max_condition):
     with warnings.catch_warnings():  # an exactly singular matrix: rcond = 0 below
         warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
         lu, piv = scipy.linalg.lu_factor(matrix, check_finite=False)
+    if matrix.size == 0:  # an empty system (no elastic DOF): nothing to check
+        return lu, piv
     gecon = scipy.linalg.get_lapack_funcs("gecon", (lu,))
     rcond, info = gecon(lu, np.linalg.norm(matrix, 1), norm="1")
     if info != 0 or not rcond * max_condition >= 1.0:
