@@ -207,6 +207,10 @@ class SweepStore:
         self.path, self.plan, self.schema, self._group = path, plan, schema, group
         self._fields = _record_fields(schema)
         self._arrays = {name: group[name] for name in (*self._fields, "done")}
+        #: (record array, first column, last + 1) of the final state, if the schema has one
+        self._state_at = next(((record, first, last)
+                               for record, fields in self._fields.items()
+                               for field, first, last in fields if field == "state"), None)
         self._runs = group["runs"]
         self._lock: Path | None = None
 
@@ -258,9 +262,7 @@ class SweepStore:
         if not self._arrays["done"][index]:
             raise SweepError(f"point {self.plan.describe(index)} of {self.path} is not done: it "
                              "has no final state")
-        name, first, last = next((record, first, last)
-                                 for record, fields in self._fields.items()
-                                 for field, first, last in fields if field == "state")
+        name, first, last = self._state_at
         return np.asarray(self._arrays[name][(*index, slice(first, last))], dtype=float)
 
     def write_point(self, index: tuple[int, ...], values: Mapping[str, np.ndarray],
