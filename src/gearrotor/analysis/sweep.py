@@ -539,6 +539,12 @@ class ResultVariable:
                 "dtype": self.dtype, "unit": self.unit, "description": self.description,
                 "labels": list(self.labels)}
 
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> ResultVariable:
+        """The variable of a :meth:`to_dict` mapping (e.g. read back from a store)."""
+        return cls(**{**data, "shape": tuple(data["shape"]), "dims": tuple(data["dims"]),
+                      "labels": tuple(data["labels"])})
+
 
 @dataclass(frozen=True)
 class ResultSchema:

@@ -446,9 +446,7 @@ def _split_records(ds: xr.Dataset) -> xr.Dataset:
 
     Points not done read as the variable's fill value (NaN, -1, False).
     """
-    variables = {v["name"]: ResultVariable(**{**v, "shape": tuple(v["shape"]),
-                                              "dims": tuple(v["dims"]),
-                                              "labels": tuple(v["labels"])})
+    variables = {v["name"]: ResultVariable.from_dict(v)
                  for v in json.loads(ds.attrs["schema"])["variables"]}
     done = ds["done"].values
     records = [n for n in ds.data_vars if str(n).startswith(_RECORD)]
