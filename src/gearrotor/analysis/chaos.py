@@ -30,25 +30,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.fft import next_fast_len
 
-from gearrotor.analysis.lyapunov import (
-    ConvergedLyapunov,
-    LyapunovResult,
-    batch_means_error,
-    largest_lyapunov_converged,
-    largest_lyapunov_two_trajectory,
-)
+from gearrotor.analysis import lyapunov
+from gearrotor.analysis.checks import check_integer
+from gearrotor.analysis.lyapunov import *  # noqa: F403  (re-exports lyapunov.__all__)
 
-__all__ = [
-    "ConvergedLyapunov",
-    "LyapunovResult",
-    "batch_means_error",
-    "correlation_lag",
-    "largest_lyapunov_converged",
-    "ZeroOneResult",
-    "largest_lyapunov_two_trajectory",
-    "zero_one_test",
-    "zero_one_test_decorrelated",
-]
+#: The names of :mod:`gearrotor.analysis.lyapunov`, re-exported, and the 0-1 test's.
+__all__ = [*lyapunov.__all__, "ZeroOneResult", "correlation_lag", "zero_one_test",
+           "zero_one_test_decorrelated"]
 
 
 # ---------------------------------------------------------------------------------
@@ -87,12 +75,6 @@ class ZeroOneResult:
     constant_input: bool
     n_cut: int
     stride: int = 1
-
-
-def _check_positive_int(name: str, value, *, minimum: int = 1) -> int:
-    if isinstance(value, bool) or int(value) != value or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
 
 
 _BLOCK_ELEMENTS = 1 << 22
@@ -229,7 +211,7 @@ def zero_one_test(
         )
     if not np.all(np.isfinite(phi)):
         raise ValueError("series contains nan or inf; drop them before the 0-1 test")
-    n_c = _check_positive_int("n_c", n_c)
+    n_c = check_integer("n_c", n_c)
     lo, hi = (float(v) for v in c_range)
     if not (0.0 < lo < hi < np.pi):
         raise ValueError(
@@ -352,7 +334,7 @@ def zero_one_test_decorrelated(series, *, min_samples: int = 1000,
     True
     """
     phi = np.asarray(series, dtype=float)
-    min_samples = _check_positive_int("min_samples", min_samples, minimum=30)
+    min_samples = check_integer("min_samples", min_samples, minimum=30)
     if phi.ndim != 1 or phi.size < min_samples:
         return None
     if float(np.std(phi)) <= options.get("constant_rtol", 1e-9) * float(np.max(np.abs(phi))):

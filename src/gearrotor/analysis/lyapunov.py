@@ -26,6 +26,8 @@ from typing import Any, Literal
 
 import numpy as np
 
+from gearrotor.analysis.checks import check_integer
+
 __all__ = [
     "ConvergedLyapunov",
     "LyapunovResult",
@@ -33,12 +35,6 @@ __all__ = [
     "largest_lyapunov_converged",
     "largest_lyapunov_two_trajectory",
 ]
-
-
-def _check_positive_int(name: str, value, *, minimum: int = 1) -> int:
-    if isinstance(value, bool) or int(value) != value or value < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
-    return int(value)
 
 
 # ---------------------------------------------------------------------------------
@@ -310,8 +306,8 @@ def largest_lyapunov_two_trajectory(
     """
     if not (np.isfinite(interval) and interval > 0.0):
         raise ValueError(f"interval must be a finite number > 0 [time unit], got {interval!r}")
-    n_intervals = _check_positive_int("n_intervals", n_intervals)
-    n_discard = _check_positive_int("n_discard", n_discard, minimum=0)
+    n_intervals = check_integer("n_intervals", n_intervals)
+    n_discard = check_integer("n_discard", n_discard, minimum=0)
     pair = _TwoTrajectories(advance, state, perturbation=perturbation, interval=interval,
                             norm=norm, weights=weights, perturbation_mode=perturbation_mode,
                             rng_seed=rng_seed)
@@ -419,7 +415,7 @@ def batch_means_error(values, *, n_batches: int = 10) -> tuple[float, float]:
     (0.5, 0.0)
     """
     x = np.asarray(values, dtype=float)
-    n_batches = _check_positive_int("n_batches", n_batches, minimum=2)
+    n_batches = check_integer("n_batches", n_batches, minimum=2)
     if x.ndim != 1 or x.size < n_batches:
         raise ValueError(
             f"values must be a 1-D series of at least n_batches = {n_batches} entries, got "
@@ -521,10 +517,10 @@ def largest_lyapunov_converged(
             f"rtol and atol must be finite and >= 0, at least one > 0, got rtol={rtol!r}, "
             f"atol={atol!r}"
         )
-    n_batches = _check_positive_int("n_batches", n_batches, minimum=2)
-    min_intervals = _check_positive_int("min_intervals", min_intervals, minimum=2 * n_batches)
-    max_intervals = _check_positive_int("max_intervals", max_intervals, minimum=min_intervals)
-    check_every = _check_positive_int("check_every", check_every)
+    n_batches = check_integer("n_batches", n_batches, minimum=2)
+    min_intervals = check_integer("min_intervals", min_intervals, minimum=2 * n_batches)
+    max_intervals = check_integer("max_intervals", max_intervals, minimum=min_intervals)
+    check_every = check_integer("check_every", check_every)
     pair = _TwoTrajectories(advance, state, perturbation=perturbation, interval=interval,
                             norm=norm, weights=weights, perturbation_mode=perturbation_mode,
                             rng_seed=rng_seed, metric=metric)

@@ -10,17 +10,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from gearrotor.integrate.arrays import real_array
 from gearrotor.kernels import hooks as _hooks
-
-
-def _frozen_array(values, *, name, ndim):
-    array = np.array(values, dtype=float, ndmin=ndim)
-    if array.ndim != ndim:
-        raise ValueError(f"{name} must be a {ndim}-D array, got shape {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} must be finite, got {array}")
-    array.flags.writeable = False
-    return array
 
 
 @dataclass(frozen=True, eq=False)
@@ -51,10 +42,10 @@ class CouplingHook:
                 f"CouplingHook.function must be a numba @njit function, got "
                 f"{type(self.function).__name__}; decorate the hook with @numba.njit"
             )
-        object.__setattr__(self, "params", _frozen_array(self.params, name="params", ndim=1))
+        object.__setattr__(self, "params", real_array(self.params, name="params", ndim=1))
         object.__setattr__(
             self, "initial_state",
-            _frozen_array(self.initial_state, name="initial_state", ndim=1),
+            real_array(self.initial_state, name="initial_state", ndim=1),
         )
 
 

@@ -15,26 +15,13 @@ from typing import Literal
 
 import numpy as np
 
+from gearrotor.integrate.arrays import readonly, real_array
 from gearrotor.integrate.coupling import CouplingHook, no_coupling
 
 DAMPING_MODES = ("always", "contact_only")
 COUPLING_MODES = ("lagged", "fixed_point")
 DampingMode = Literal["always", "contact_only"]
 CouplingMode = Literal["lagged", "fixed_point"]
-
-
-def _readonly(array):
-    array.flags.writeable = False
-    return array
-
-
-def _real_array(values, *, name, shape):
-    array = np.array(values, dtype=float)
-    if array.shape != shape:
-        raise ValueError(f"{name} must have shape {shape}, got {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} must be finite; it contains NaN or Inf")
-    return _readonly(array)
 
 
 def _choice(value, *, name, allowed):
@@ -71,7 +58,7 @@ class HarmonicForcing:
                 "a period of 1 step is a constant (add it to mean_force) and 2 steps is the "
                 "Nyquist frequency, which the trapezoidal rule does not resolve"
             )
-        object.__setattr__(self, "amplitude", _readonly(amplitude))
+        object.__setattr__(self, "amplitude", readonly(amplitude))
         object.__setattr__(self, "period_steps", period)
 
 
@@ -142,26 +129,26 @@ class MeshOscillatorProblem:
             raise ValueError(f"mass must be a square matrix, got shape {mass.shape}")
         n = mass.shape[0]
         put = object.__setattr__
-        put(self, "mass", _real_array(mass, name="mass", shape=(n, n)))
-        put(self, "damping", _real_array(self.damping, name="damping", shape=(n, n)))
-        put(self, "stiffness", _real_array(self.stiffness, name="stiffness", shape=(n, n)))
+        put(self, "mass", real_array(mass, name="mass", shape=(n, n)))
+        put(self, "damping", real_array(self.damping, name="damping", shape=(n, n)))
+        put(self, "stiffness", real_array(self.stiffness, name="stiffness", shape=(n, n)))
         put(self, "mesh_direction",
-            _real_array(self.mesh_direction, name="mesh_direction", shape=(n,)))
+            real_array(self.mesh_direction, name="mesh_direction", shape=(n,)))
         stiffness_table = np.atleast_1d(np.asarray(self.mesh_stiffness, dtype=float))
         n_phase = stiffness_table.shape[0]
         if stiffness_table.ndim != 1 or n_phase < 1:
             raise ValueError("mesh_stiffness must be a 1-D table with at least one entry")
         put(self, "mesh_stiffness",
-            _real_array(stiffness_table, name="mesh_stiffness", shape=(n_phase,)))
-        put(self, "mesh_damping", _real_array(
+            real_array(stiffness_table, name="mesh_stiffness", shape=(n_phase,)))
+        put(self, "mesh_damping", real_array(
             np.broadcast_to(np.asarray(self.mesh_damping, dtype=float), (n_phase,)),
             name="mesh_damping", shape=(n_phase,)))
         mean = np.zeros(n) if self.mean_force is None else self.mean_force
-        put(self, "mean_force", _real_array(mean, name="mean_force", shape=(n,)))
+        put(self, "mean_force", real_array(mean, name="mean_force", shape=(n,)))
         directions = np.zeros((0, n)) if self.friction_directions is None else np.atleast_2d(
             np.asarray(self.friction_directions, dtype=float))
         n_friction = directions.shape[0]
-        put(self, "friction_directions", _real_array(
+        put(self, "friction_directions", real_array(
             directions, name="friction_directions", shape=(n_friction, n)))
         weights = (np.zeros((n_friction, n_phase)) if self.friction_weights is None
                    else np.asarray(self.friction_weights, dtype=float))
@@ -176,7 +163,7 @@ class MeshOscillatorProblem:
                 f"got {weights.shape}"
             )
         put(self, "friction_weights",
-            _real_array(weights, name="friction_weights", shape=(n_friction, n_phase)))
+            real_array(weights, name="friction_weights", shape=(n_friction, n_phase)))
         harmonics = tuple(self.harmonics)
         for i, harmonic in enumerate(harmonics):
             if not isinstance(harmonic, HarmonicForcing):

@@ -4,18 +4,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearrotor.integrate.arrays import readonly
 from gearrotor.kernels.layout import (
     N_COUPLING_BASE,
     REGIME_BACK_CONTACT,
     REGIME_CONTACT,
     REGIME_SEPARATED,
 )
-
-
-def _readonly(values):
-    array = np.array(values, dtype=float)
-    array.flags.writeable = False
-    return array
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,10 +45,8 @@ class MeshState:
     def __post_init__(self):
         put = object.__setattr__
         put(self, "step", int(self.step))
-        put(self, "displacement", _readonly(self.displacement))
-        put(self, "velocity", _readonly(self.velocity))
-        put(self, "coupling", _readonly(self.coupling))
-        put(self, "hook_state", _readonly(self.hook_state))
+        for name in ("displacement", "velocity", "coupling", "hook_state"):
+            put(self, name, readonly(np.array(getattr(self, name), dtype=float)))
         put(self, "tooth_force", float(self.tooth_force))
         put(self, "regime", int(self.regime))
         if self.displacement.shape != self.velocity.shape or self.displacement.ndim != 1:
