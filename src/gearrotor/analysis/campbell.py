@@ -39,10 +39,11 @@ FREQUENCY_TIE_BREAK = 1e-3
 class CriticalSpeed(SpeedPoint):
     """A crossing of a mode line with an excitation line of the Campbell diagram.
 
+    Its ``speed`` (:class:`~gearrotor.analysis.linear_model.SpeedPoint`) is that of the
+    crossing.
+
     Attributes
     ----------
-    speed : float
-        Rotor-1 speed of the crossing [rad/s].
     frequency_hz : float
         Frequency of the crossing [Hz].
     excitation : str

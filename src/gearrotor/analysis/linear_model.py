@@ -104,22 +104,8 @@ def check_linear_model(model: LinearModel) -> int:
         If a matrix is not (n, n), a DOF label array is not (n,), a direction is
         unknown, a rotor number is not 1 or 2, or a matrix holds non-finite values.
     """
-    missing = [
-        name
-        for name in (
-            "mass",
-            "stiffness",
-            "damping",
-            "gyroscopic",
-            "dof_rotor",
-            "dof_node",
-            "dof_direction",
-            "speed_ratio",
-            "mesh_teeth_pinion",
-            "unbalance_forcing",
-        )
-        if not hasattr(model, name)
-    ]
+    members = (*LinearModel.__annotations__, "unbalance_forcing")
+    missing = [name for name in members if not hasattr(model, name)]
     if missing:
         raise TypeError(
             f"model lacks the LinearModel attribute(s) {missing}; "
@@ -240,7 +226,15 @@ def dof_index(model: LinearModel, node: int, direction: str) -> int:
 
 @dataclass(frozen=True)
 class SpeedPoint:
-    """A result at one rotor-1 speed ``speed`` [rad/s] (a critical speed, a peak)."""
+    """A result at one rotor-1 speed (a critical speed, a peak).
+
+    Attributes
+    ----------
+    speed : float
+        Rotor-1 speed [rad/s].
+    speed_rpm : float
+        The same [rpm].
+    """
 
     speed: float
 

@@ -34,12 +34,11 @@ __all__ = ["Peak", "peak", "unbalance_response"]
 
 @dataclass(frozen=True)
 class Peak(SpeedPoint):
-    """Largest amplitude of a response curve on its speed grid.
+    """Largest amplitude of a response curve on its speed grid, at the
+    :class:`~gearrotor.analysis.linear_model.SpeedPoint` ``speed`` of the maximum.
 
     Attributes
     ----------
-    speed : float
-        Rotor-1 speed of the maximum [rad/s].
     amplitude : float
         The maximum [m, or rad for a rotation DOF].
     variable : str
