@@ -296,3 +296,47 @@ def test_lengths_in_pinion_revolutions(tmp_path):
     bad = _invoke("bifurcation", EXAMPLE, "--speeds", "5000:6000:2", "--record", "2 laps",
                   "-o", str(tmp_path / "bad"), "--serial")
     assert bad.exit_code == 2 and "pinion revolutions" in bad.output
+
+
+def test_channel_statistics_take_the_finite_values_and_match_the_schema():
+    """Min/mean/max over the finite entries (NaN where none); all NaN without a dataset;
+    one value per variable of channel_statistics_variables, in its order."""
+    import xarray as xr
+
+    from gearrotor.analysis.gear_sweep import (
+        ALL_CHANNELS,
+        channel_statistics,
+        channel_statistics_variables,
+    )
+
+    names = list(ALL_CHANNELS)
+    data = {name: ("time", np.array([np.nan, 1.0, 3.0, np.inf])) for name in names}
+    data[names[1]] = ("time", np.full(4, np.nan))
+    stats = channel_statistics(xr.Dataset(data))
+    variables = channel_statistics_variables("the record")
+    assert list(stats) == [v.name for v in variables]
+    assert [stats[f"{names[0]}_{s}"] for s in ("min", "mean", "max")] == [1.0, 2.0, 3.0]
+    assert all(np.isnan(stats[f"{names[1]}_{s}"]) for s in ("min", "mean", "max"))
+    assert all(np.isnan(v) for v in channel_statistics(None).values())
+    assert variables[0].description == f"min of {names[0]} over the record"
+    assert variables[0].unit == ALL_CHANNELS[names[0]]
+
+
+def test_xu_warning_is_noted_and_other_warnings_pass():
+    """noting_xu_extrapolation keeps the Xu warning quiet and reports it; any other warning
+    of the run is issued again."""
+    import warnings
+
+    from gearrotor.analysis.simulate import noting_xu_extrapolation
+    from gearrotor.tribology.friction import XuExtrapolationWarning
+
+    def run():
+        warnings.warn("beyond 40 m/s", XuExtrapolationWarning, stacklevel=1)
+        warnings.warn("something else", RuntimeWarning, stacklevel=1)
+        return "done"
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        assert noting_xu_extrapolation(run) == ("done", True)
+    assert [w.category for w in caught] == [RuntimeWarning]
+    assert noting_xu_extrapolation(lambda: 1) == (1, False)

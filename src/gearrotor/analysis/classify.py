@@ -22,7 +22,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -33,9 +33,15 @@ from gearrotor.analysis.poincare import (
     distinct_points,
 )
 
-__all__ = ["REASONS", "Classification", "ClassificationIndicators", "classify_response"]
+__all__ = ["REASONS", "RUN_CLASSES", "Classification", "ClassificationIndicators",
+           "classify_response"]
 
 Label = Literal["periodic", "quasi-periodic", "chaotic", "undetermined"]
+
+#: The classes of a run: the labels of :func:`classify_response` and "diverged" (a run
+#: the integrator stopped, set by the sweeps); the sweeps store the index as
+#: ``classification`` (:data:`gearrotor.analysis.gear_sweep.LABELS`).
+RUN_CLASSES: tuple[str, ...] = (*get_args(Label), "diverged")
 
 #: Which rule decided (``Classification.rule``), in the order of the rules of
 #: :func:`classify_response`; the sweep store keeps the index as ``reason``.

@@ -29,7 +29,6 @@ per-record reductions live in :mod:`gearrotor.analysis.criteria_record`.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +41,10 @@ from gearrotor.analysis.criteria_record import (
     bearing_peak_to_peak,
     bode_critical_speeds,
     contact_statistics,
+    criteria_channels,
+    criteria_record_dofs,
+    criteria_run,
+    criteria_section,
     critical_speed_margins,
     film_ratio_along_path,
     flash_temperature_with_friction,
@@ -50,13 +53,10 @@ from gearrotor.analysis.criteria_record import (
     mean_friction_iso6336_20,
     pitch_roughness_ra,
 )
-from gearrotor.analysis.gear_sweep import GearSweepOptions, classify_section, section_length
+from gearrotor.analysis.gear_sweep import GearSweepOptions, classify_section
 from gearrotor.analysis.simulate import (
-    default_record_dofs,
     gear_rotor_problem,
-    mesh_channels_dataset,
-    result_dataset,
-    run_problem,
+    noting_xu_extrapolation,
 )
 from gearrotor.integrate import SimulationError, prepare
 from gearrotor.io.config import Config
@@ -70,7 +70,6 @@ from gearrotor.rating.micropitting import (
     specific_film_thickness_iso6336_22,
 )
 from gearrotor.system.model import GearRotorSystem, build_system
-from gearrotor.tribology.friction import XuExtrapolationWarning
 
 __all__ = [
     "Criterion",
@@ -439,13 +438,8 @@ def evaluate_operating_point(config: Config, *, speed: float, torque: float, vis
                          f"static tooth force T / r_b1), got {torque!r}")
     system = build_system(config) if system is None else system
     options = criteria_options(config) if options is None else options
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", XuExtrapolationWarning)
-        criteria, kv = _evaluate(config, system, options, speed, torque, viscosity)
-    for item in caught:
-        if not issubclass(item.category, XuExtrapolationWarning):
-            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
-    extrapolated = any(issubclass(w.category, XuExtrapolationWarning) for w in caught)
+    (criteria, kv), extrapolated = noting_xu_extrapolation(
+        lambda: _evaluate(config, system, options, speed, torque, viscosity))
     return OperatingPointCriteria(speed, torque, viscosity, criteria, kv, extrapolated)
 
 
@@ -456,29 +450,18 @@ def _evaluate(config, system, options, speed, torque, viscosity):
     gp = gear_rotor_problem(config, system, speed=speed, torque=torque, viscosity=viscosity,
                             steps_per_mesh_period=n)
     kv = iso_dynamic_factor(config, system, speed=speed, torque=torque)
-    dofs = default_record_dofs(system)
-    for node in bearing_nodes(system):
-        for direction in ("x", "y"):
-            dofs[f"node{node}_{direction}"] = system.dofmap.index(node, direction)
+    dofs = criteria_record_dofs(system)
     prepared = prepare(gp.problem, method=options.method)
     common_period = gp.strides["common_period"] * gp.problem.time_step
     try:
-        run = run_problem(gp, initial_state=None, n_steps=(options.transient + options.record) * n,
-                          skip_steps=max(options.transient * n - 1, 0), dofs=dofs,
-                          method=options.method, prepared=prepared)
+        run = criteria_run(gp, options, prepared, dofs)
     except SimulationError:
         return (_stability(None, (_NAN, _NAN), common_period),), kv
-    # The replay of the mesh channels starts from the hook's initial state, not the
-    # run's state at the window start (system.coupling.hook_channels): its first steps
-    # relax to the run's values, so the criteria read the record after one mesh period.
-    ds = mesh_channels_dataset(gp, result_dataset(gp, run, dofs)).isel(time=slice(n, None))
+    ds = criteria_channels(gp, run, dofs)
     lyap = (lyapunov_with_error(gp, prepared, run.final_state, options)
             if options.with_lyapunov else (_NAN, _NAN))
-    n_section = section_length(teeth, options)
-    section = run.poincare[gp.strides[options.section]]
-    samples = np.column_stack([section.displacement[-n_section:, list(dofs).index("pinion_y")],
-                               section.deflection[-n_section:]])
-    k_value = float(zero_one_test(samples[:, 0]).K) if n_section >= 30 else None
+    samples = criteria_section(gp, run, dofs, options, teeth)
+    k_value = float(zero_one_test(samples[:, 0]).K) if len(samples) >= 30 else None
     verdict = classify_section(samples, teeth=teeth, section=options.section,
                                zero_one_K=k_value,
                                lyapunov_exponent=lyap[0] if np.isfinite(lyap[0]) else None,

@@ -14,7 +14,14 @@ from typing import NamedTuple
 import numpy as np
 import xarray as xr
 
+from gearrotor.analysis.gear_sweep import section_length
 from gearrotor.analysis.response import unbalance_response
+from gearrotor.analysis.simulate import (
+    default_record_dofs,
+    mesh_channels_dataset,
+    result_dataset,
+    run_problem,
+)
 from gearrotor.gearmesh.force import contact_point_values
 from gearrotor.gearmesh.stiffness import single_tooth_stiffness_iso6336, virtual_teeth_iso6336
 from gearrotor.geometry.kinematics import normal_relative_radius
@@ -49,6 +56,10 @@ __all__ = [
     "bode_critical_speeds",
     "contact_statistics",
     "critical_speed_margins",
+    "criteria_channels",
+    "criteria_record_dofs",
+    "criteria_run",
+    "criteria_section",
     "film_ratio_along_path",
     "flash_temperature_with_friction",
     "iso_dynamic_factor",
@@ -383,3 +394,46 @@ def critical_speed_margins(criticals, *, low: float, high: float) -> CriticalSpe
         if margin < worst.margin or (math.isinf(worst.margin) and math.isnan(worst.actual)):
             worst = CriticalSpeedMargin(margin, actual, required, detail)
     return worst
+
+
+# --- the run the criteria read (an operating point, a point of an operating map) -----
+
+
+def criteria_record_dofs(system: GearRotorSystem) -> dict[str, int]:
+    """The DOFs a criteria run records: those of ``default_record_dofs`` and the x and y
+    of every bearing node, as ``node<k>_x``, ``node<k>_y`` (the lateral criteria)."""
+    dofs = default_record_dofs(system)
+    for node in bearing_nodes(system):
+        for direction in ("x", "y"):
+            dofs[f"node{node}_{direction}"] = system.dofmap.index(node, direction)
+    return dofs
+
+
+def criteria_run(gp, options, prepared, dofs: dict[str, int]):
+    """The run of a criteria point: ``options.transient`` then ``options.record`` mesh
+    periods from the static equilibrium, recording ``dofs`` over the record (a
+    :class:`~gearrotor.integrate.SimulationError` if it diverges)."""
+    n = options.steps_per_mesh_period
+    return run_problem(gp, initial_state=None, n_steps=(options.transient + options.record) * n,
+                       skip_steps=max(options.transient * n - 1, 0), dofs=dofs,
+                       method=options.method, prepared=prepared)
+
+
+def criteria_channels(gp, run, dofs: dict[str, int]) -> xr.Dataset:
+    """The mesh channels and the recorded DOFs of ``run``, from its second mesh period on.
+
+    The replay of the mesh channels starts from the hook's initial state, not the
+    run's state at the window start (system.coupling.hook_channels): its first steps
+    relax to the run's values, so the criteria read the record after one mesh period.
+    """
+    ds = mesh_channels_dataset(gp, result_dataset(gp, run, dofs))
+    return ds.isel(time=slice(gp.steps_per_mesh_period, None))
+
+
+def criteria_section(gp, run, dofs: dict[str, int], options, teeth) -> np.ndarray:
+    """The last ``section_length`` samples of the ``options.section`` Poincaré section of
+    ``run``: columns pinion y [m] and mesh deflection [m], shape (N, 2)."""
+    n_section = section_length(teeth, options)
+    section = run.poincare[gp.strides[options.section]]
+    return np.column_stack([section.displacement[-n_section:, list(dofs).index("pinion_y")],
+                            section.deflection[-n_section:]])

@@ -77,7 +77,7 @@ import numpy as np
 from gearrotor.analysis import gear_sweep
 from gearrotor.analysis.gear_sweep import LABELS, GearSweepOptions
 from gearrotor.analysis.gear_sweep import code_version as gear_sweep_code_version
-from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError
+from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError, options_code_version
 from gearrotor.io.config import Config, override
 
 __all__ = [
@@ -410,8 +410,8 @@ def code_version(options: CriticalOptions) -> str:
     CODE_VERSION) is part of it, so a search made with another point function is not
     resumed.
     """
-    fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()) if k != "point")
-    return f"{CODE_VERSION};{fields};point:{gear_sweep_code_version(options.point)}"
+    own = options_code_version(CODE_VERSION, options, leave_out=("point",))
+    return f"{own};point:{gear_sweep_code_version(options.point)}"
 
 
 def critical_schema(options: CriticalOptions) -> ResultSchema:

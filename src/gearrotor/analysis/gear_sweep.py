@@ -48,9 +48,8 @@ from __future__ import annotations
 
 import functools
 import math
-import warnings
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -61,23 +60,24 @@ from gearrotor.analysis.chaos import (
     zero_one_test_decorrelated,
 )
 from gearrotor.analysis.classify import REASONS, Classification, classify_response
+from gearrotor.analysis.classify import RUN_CLASSES as LABELS
 from gearrotor.analysis.poincare import commensurate_period
 from gearrotor.analysis.simulate import (
     SECTIONS,
     GearRotorProblem,
     gear_rotor_problem,
     mesh_channels_dataset,
+    noting_xu_extrapolation,
     result_dataset,
     run_problem,
 )
-from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError
+from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError, options_code_version
 from gearrotor.gearmesh.force import CHANNEL_UNITS
 from gearrotor.integrate import SimulationError, prepare, static_equilibrium
 from gearrotor.integrate.engine import make_advance
 from gearrotor.integrate.state import state_from_vector, state_layout
 from gearrotor.io.config import Config
 from gearrotor.system.model import GearRotorSystem, build_system
-from gearrotor.tribology.friction import XuExtrapolationWarning
 
 __all__ = [
     "ALL_CHANNELS",
@@ -85,6 +85,8 @@ __all__ = [
     "CODE_VERSION",
     "LABELS",
     "GearSweepOptions",
+    "channel_statistics",
+    "channel_statistics_variables",
     "classify_section",
     "code_version",
     "gear_rotor_point",
@@ -96,9 +98,6 @@ __all__ = [
 
 #: Version of the point function; part of every sweep's identity (see code_version).
 CODE_VERSION = "gear_sweep-6"
-
-#: Classification codes of the ``classification`` variable (index = code).
-LABELS = ("periodic", "quasi-periodic", "chaotic", "undetermined", "diverged")
 
 #: The seven channels of the paper's Fig. 7 and their SI units (the response panels).
 CHANNELS: dict[str, str] = {
@@ -118,6 +117,9 @@ CHANNELS: dict[str, str] = {
 ALL_CHANNELS: dict[str, str] = CHANNELS | {
     name: unit for name, unit in CHANNEL_UNITS.items()
     if name not in CHANNELS and name not in ("in_contact", "contact_side", "iterations")}
+
+#: The statistics of each channel of ALL_CHANNELS a point stores as ``<channel>_<stat>``.
+_STATISTICS = ("min", "mean", "max")
 
 _METHODS = ("kernel", "reference")
 
@@ -240,8 +242,7 @@ def code_version(options: GearSweepOptions) -> str:
     >>> code_version(GearSweepOptions(steps_per_mesh_period=64)).split(";")[:3]
     ['gear_sweep-6', 'lyapunov_atol_per_common_period=0.05', 'lyapunov_interval_periods=20']
     """
-    fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()))
-    return f"{CODE_VERSION};{fields}"
+    return options_code_version(CODE_VERSION, options)
 
 
 def point_function(options: GearSweepOptions) -> functools.partial:
@@ -285,10 +286,7 @@ def gear_sweep_schema(config: Config, options: GearSweepOptions,
         ResultVariable("poincare_mesh_deflection", shape=(n,), dims=sample, unit="m",
                        description=f"mesh deflection, {options.section} section"),
     ]
-    for name, unit in ALL_CHANNELS.items():
-        for stat in ("min", "mean", "max"):
-            variables.append(ResultVariable(f"{name}_{stat}", unit=unit,
-                                            description=f"{stat} of {name} over the record"))
+    variables += channel_statistics_variables("the record")
     variables += [
         ResultVariable("contact_fraction", unit="1",
                        description="share of recorded steps in tooth contact"),
@@ -353,11 +351,27 @@ def _initial_state(gp: GearRotorProblem, initial_state: np.ndarray | None):
     return state_from_vector(gp.problem, vector[:-1], step=step)
 
 
-def _statistics(values: np.ndarray) -> tuple[float, float, float]:
-    finite = values[np.isfinite(values)]
-    if finite.size == 0:
-        return math.nan, math.nan, math.nan
-    return float(finite.min()), float(finite.mean()), float(finite.max())
+def channel_statistics_variables(over: str) -> list[ResultVariable]:
+    """The variables ``<channel>_min``, ``_mean``, ``_max`` of every channel of
+    :data:`ALL_CHANNELS` [its unit], described as taken ``over`` (which part of the record)."""
+    return [ResultVariable(f"{name}_{stat}", unit=unit, description=f"{stat} of {name} over {over}")
+            for name, unit in ALL_CHANNELS.items() for stat in _STATISTICS]
+
+
+def channel_statistics(ds) -> dict[str, float]:
+    """The values of :func:`channel_statistics_variables` from the channels of the dataset ``ds``.
+
+    Each is taken over the channel's finite values (NaN if it has none); all are NaN when
+    ``ds`` is None (a diverged run).
+    """
+    result = {}
+    for name in ALL_CHANNELS:
+        values = np.zeros(0) if ds is None else np.asarray(ds[name].values, dtype=float)
+        finite = values[np.isfinite(values)]
+        stats = ((float(finite.min()), float(finite.mean()), float(finite.max())) if finite.size
+                 else (math.nan, math.nan, math.nan))
+        result |= {f"{name}_{stat}": v for stat, v in zip(_STATISTICS, stats, strict=True)}
+    return result
 
 
 def lyapunov_metric(problem) -> np.ndarray:
@@ -412,9 +426,7 @@ def _lyapunov(gp: GearRotorProblem, prepared, state,
 def _diverged(n: int, state_size: int) -> tuple[dict[str, Any], np.ndarray]:
     result: dict[str, Any] = {"poincare_pinion_y": np.full(n, np.nan),
                               "poincare_mesh_deflection": np.full(n, np.nan)}
-    for name in ALL_CHANNELS:
-        for stat in ("min", "mean", "max"):
-            result[f"{name}_{stat}"] = math.nan
+    result |= channel_statistics(None)
     result |= {"contact_fraction": math.nan, "zero_one_K": math.nan,
                "lyapunov_exponent": math.nan, "lyapunov_standard_error": math.nan,
                "lyapunov_per_common_period": math.nan, "lyapunov_intervals": -1,
@@ -459,14 +471,9 @@ def gear_rotor_point(config: Config, coords: Mapping[str, float],
     point is not printed (a sweep would print it at every point) but stored
     as ``xu_extrapolated``.
     """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", XuExtrapolationWarning)
-        result, state = _gear_rotor_point(config, initial_state, options)
-    for item in caught:
-        if not issubclass(item.category, XuExtrapolationWarning):
-            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
-    result["xu_extrapolated"] = any(issubclass(w.category, XuExtrapolationWarning)
-                                    for w in caught)
+    (result, state), extrapolated = noting_xu_extrapolation(
+        functools.partial(_gear_rotor_point, config, initial_state, options))
+    result["xu_extrapolated"] = extrapolated
     return result, state
 
 
@@ -495,9 +502,7 @@ def _gear_rotor_point(config: Config, initial_state: np.ndarray | None,
     y = section.displacement[-n_section:, 0]
     deflection = section.deflection[-n_section:]
     result: dict[str, Any] = {"poincare_pinion_y": y, "poincare_mesh_deflection": deflection}
-    for name in ALL_CHANNELS:
-        low, mean, high = _statistics(np.asarray(ds[name].values, dtype=float))
-        result |= {f"{name}_min": low, f"{name}_mean": mean, f"{name}_max": high}
+    result |= channel_statistics(ds)
     result["contact_fraction"] = float(np.mean(ds["contact_regime"].values != 0))
     zero_one = zero_one_test_decorrelated(y)
     k_value = None if zero_one is None else float(zero_one.K)

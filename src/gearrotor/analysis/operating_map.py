@@ -32,9 +32,8 @@ from __future__ import annotations
 import functools
 import math
 import time
-import warnings
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -44,30 +43,30 @@ from gearrotor.analysis.criteria import criteria_from_record
 from gearrotor.analysis.criteria_record import (
     bearing_nodes,
     bode_critical_speeds,
+    criteria_channels,
+    criteria_record_dofs,
+    criteria_run,
+    criteria_section,
     flash_temperature_with_friction,
     iso_dynamic_factor,
     mean_friction_iso6336_20,
 )
 from gearrotor.analysis.gear_sweep import (
-    ALL_CHANNELS,
     LABELS,
     GearSweepOptions,
     _lyapunov,
+    channel_statistics,
+    channel_statistics_variables,
     classify_section,
-    section_length,
 )
 from gearrotor.analysis.simulate import (
-    default_record_dofs,
     gear_rotor_problem,
-    mesh_channels_dataset,
-    result_dataset,
-    run_problem,
+    noting_xu_extrapolation,
 )
-from gearrotor.analysis.sweep import ResultSchema, ResultVariable
+from gearrotor.analysis.sweep import ResultSchema, ResultVariable, options_code_version
 from gearrotor.integrate import SimulationError, prepare
 from gearrotor.io.config import Config
 from gearrotor.system.model import GearRotorSystem, build_system
-from gearrotor.tribology.friction import XuExtrapolationWarning
 
 __all__ = [
     "CODE_VERSION",
@@ -152,8 +151,7 @@ class OperatingMapOptions:
 
 def code_version(options: GearSweepOptions) -> str:
     """:data:`CODE_VERSION` with the run options, for ``run_sweep(code_version=...)``."""
-    fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()))
-    return f"{CODE_VERSION};{fields}"
+    return options_code_version(CODE_VERSION, options)
 
 
 def point_function(config: Config, options: GearSweepOptions,
@@ -202,11 +200,7 @@ def operating_map_schema(config: Config, system: GearRotorSystem | None = None) 
         ResultVariable("iso_main_resonance_lower", unit="1",
                        description="ISO 6336-1 N_S, lower limit of the main resonance range"),
     ]
-    for name, unit in ALL_CHANNELS.items():
-        for stat in ("min", "mean", "max"):
-            variables.append(ResultVariable(f"{name}_{stat}", unit=unit,
-                                            description=f"{stat} of {name} over the record "
-                                                        "from its second mesh period"))
+    variables += channel_statistics_variables("the record from its second mesh period")
     nodes = len(bearing_nodes(system))
     variables += [
         ResultVariable("film_ratio_share_below", unit="1",
@@ -266,14 +260,8 @@ def operating_map_point(config: Config, coords: Mapping[str, float],
     A diverged run gives ``dynamic_stability`` margin 0, class "diverged" and NaN
     elsewhere.  The XuExtrapolationWarning of the point is kept as ``xu_extrapolated``.
     """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", XuExtrapolationWarning)
-        result = _point(config, options)
-    for item in caught:
-        if not issubclass(item.category, XuExtrapolationWarning):
-            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
-    result["xu_extrapolated"] = any(issubclass(w.category, XuExtrapolationWarning)
-                                    for w in caught)
+    result, extrapolated = noting_xu_extrapolation(functools.partial(_point, config, options))
+    result["xu_extrapolated"] = extrapolated
     return result, None
 
 
@@ -282,9 +270,7 @@ def _empty(system: GearRotorSystem) -> dict[str, Any]:
     for c in CRITERIA:
         result[f"margin_{c.name}"] = math.nan
         result[f"value_{c.name}"] = math.nan
-    for name in ALL_CHANNELS:
-        for stat in ("min", "mean", "max"):
-            result[f"{name}_{stat}"] = math.nan
+    result |= channel_statistics(None)
     result |= {"envelope_margin": math.nan, "governing": -1, "film_ratio_share_below": math.nan,
                "flash_temperature_iso_friction_max": math.nan,
                "bearing_peak_to_peak": np.full((len(bearing_nodes(system)), 2), math.nan),
@@ -292,13 +278,6 @@ def _empty(system: GearRotorSystem) -> dict[str, Any]:
                "lyapunov_converged": False, "lyapunov_intervals": -1,
                "classification": LABELS.index("diverged")}
     return result
-
-
-def _statistics(values: np.ndarray) -> tuple[float, float, float]:
-    finite = values[np.isfinite(values)]
-    if finite.size == 0:
-        return math.nan, math.nan, math.nan
-    return float(finite.min()), float(finite.mean()), float(finite.max())
 
 
 def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
@@ -317,11 +296,8 @@ def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
     n = run_options.steps_per_mesh_period
     gp = gear_rotor_problem(config, system, steps_per_mesh_period=n)
     kv = iso_dynamic_factor(config, system, speed=gp.speed, torque=gp.torque)
-    dofs = default_record_dofs(system)
+    dofs = criteria_record_dofs(system)
     nodes = bearing_nodes(system)
-    for node in nodes:
-        for direction in ("x", "y"):
-            dofs[f"node{node}_{direction}"] = system.dofmap.index(node, direction)
     prepared = prepare(gp.problem, method=run_options.method)
     lap("eigenproblem")
     result = _empty(system)
@@ -330,10 +306,7 @@ def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
                "iso_main_resonance_lower": kv.lower_limit}
     common_period = gp.strides["common_period"] * gp.problem.time_step
     try:
-        run = run_problem(gp, initial_state=None,
-                          n_steps=(run_options.transient + run_options.record) * n,
-                          skip_steps=max(run_options.transient * n - 1, 0), dofs=dofs,
-                          method=run_options.method, prepared=prepared)
+        run = criteria_run(gp, run_options, prepared, dofs)
         lap("run")
         lyap = (_lyapunov(gp, prepared, run.final_state, run_options)
                 if run_options.with_lyapunov else None)
@@ -344,14 +317,11 @@ def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
         result["envelope_margin"] = 0.0
         result["governing"] = envelope_criteria().index("dynamic_stability")
         return result | {f"time_{p}_s": clock[p] for p in COST_PARTS}
-    ds = mesh_channels_dataset(gp, result_dataset(gp, run, dofs)).isel(time=slice(n, None))
+    ds = criteria_channels(gp, run, dofs)
     lap("replay")
     exponent = math.nan if lyap is None else lyap.exponent
     error = math.nan if lyap is None else lyap.standard_error
-    n_section = section_length(teeth, run_options)
-    section = run.poincare[gp.strides[run_options.section]]
-    samples = np.column_stack([section.displacement[-n_section:, list(dofs).index("pinion_y")],
-                               section.deflection[-n_section:]])
+    samples = criteria_section(gp, run, dofs, run_options, teeth)
     zero_one = zero_one_test_decorrelated(samples[:, 0])
     verdict = classify_section(samples, teeth=teeth, section=run_options.section,
                                zero_one_K=None if zero_one is None else float(zero_one.K),
@@ -370,10 +340,7 @@ def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
         worst = min(inside, key=lambda c: c.margin)
         result["envelope_margin"] = worst.margin
         result["governing"] = envelope_criteria().index(worst.name)
-    for name in ALL_CHANNELS:
-        low, mean, high = _statistics(np.asarray(ds[name].values, dtype=float))
-        result |= {f"{name}_{stat}": v for stat, v in zip(("min", "mean", "max"),
-                                                          (low, mean, high), strict=True)}
+    result |= channel_statistics(ds)
     contact = np.asarray(ds["contact_regime"].values) != 0
     ratio = np.asarray(ds["film_thickness_ratio"].values, dtype=float)[contact]
     result["film_ratio_share_below"] = (float(np.mean(ratio < config.rating.minimum_film_ratio))

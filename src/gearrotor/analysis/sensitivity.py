@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gearrotor.analysis.classify import RUN_CLASSES
+
 __all__ = ["SpeedRanges", "chaotic_speed_range", "speed_ranges", "sweep_speed_ranges",
            "variation_rate_bounds", "variation_rates"]
 
@@ -67,6 +69,14 @@ def chaotic_speed_range(speeds, chaotic) -> float:
     return float(np.count_nonzero(flags) * steps[0])
 
 
+def _base_index(values: np.ndarray, base_value: float) -> int:
+    """Index of the one entry of ``values`` equal to ``base_value`` (to 1e-12 relative)."""
+    matches = np.flatnonzero(np.isclose(values, base_value, rtol=1e-12, atol=0))
+    if matches.size != 1:
+        raise ValueError(f"the base value {base_value!r} must appear once in {values.tolist()}")
+    return int(matches[0])
+
+
 def variation_rates(values, ranges, base_value: float) -> tuple[np.ndarray, np.ndarray]:
     """(|Δp/p0|, |ΔQ/Q0|) of each parameter value against the base value p0.
 
@@ -96,10 +106,7 @@ def variation_rates(values, ranges, base_value: float) -> tuple[np.ndarray, np.n
     if values.shape != ranges.shape or values.ndim != 1:
         raise ValueError(f"values and ranges must be 1-D of equal length, got {values.shape} "
                          f"and {ranges.shape}")
-    matches = np.flatnonzero(np.isclose(values, base_value, rtol=1e-12, atol=0))
-    if matches.size != 1:
-        raise ValueError(f"the base value {base_value!r} must appear once in {values.tolist()}")
-    q0 = ranges[matches[0]]
+    q0 = ranges[_base_index(values, base_value)]
     rate_p = np.abs(values - base_value) / abs(base_value)
     rate_q = np.abs(ranges - q0) / q0 if q0 > 0 else np.full(values.shape, np.nan)
     return rate_p, rate_q
@@ -140,11 +147,11 @@ def speed_ranges(speeds, labels) -> SpeedRanges:
     Parameters
     ----------
     speeds : array_like, shape (n,)
-        Increasing, uniformly spaced speeds (n >= 2) [any speed unit].
+        As in :func:`chaotic_speed_range`.
     labels : sequence of str, shape (n,)
-        The class of each speed: "periodic", "quasi-periodic", "chaotic",
-        "undetermined" or "diverged" (``None`` for a speed not computed, counted as
-        undetermined).
+        The class of each speed, one of
+        :data:`~gearrotor.analysis.classify.RUN_CLASSES` (``None`` for a speed not
+        computed, counted as undetermined).
 
     Returns
     -------
@@ -158,12 +165,11 @@ def speed_ranges(speeds, labels) -> SpeedRanges:
     >>> r.chaotic, r.undetermined, r.upper, r.is_bound
     (2000.0, 1000.0, 3000.0, True)
     """
-    known = ("periodic", "quasi-periodic", "chaotic", "undetermined", "diverged")
     labels = ["undetermined" if label is None else str(label) for label in labels]
-    unknown = sorted(set(labels) - set(known))
+    unknown = sorted(set(labels) - set(RUN_CLASSES))
     if unknown:
         raise ValueError(f"unknown class {unknown[0]!r} in the labels; the classes are "
-                         f"{', '.join(known)}")
+                         f"{', '.join(RUN_CLASSES)}")
     labels_array = np.asarray(labels, dtype=object)
     measures = [chaotic_speed_range(speeds, labels_array == name)
                 for name in ("chaotic", "undetermined", "diverged")]
@@ -231,10 +237,8 @@ def variation_rate_bounds(values, ranges_low, ranges_high, base_value: float
     if np.any(a1 < a0) or np.any(a0 < 0):
         raise ValueError(f"need 0 <= low <= high at every value, got low {a0.tolist()} and "
                          f"high {a1.tolist()}")
-    matches = np.flatnonzero(np.isclose(values, base_value, rtol=1e-12, atol=0))
-    if matches.size != 1:
-        raise ValueError(f"the base value {base_value!r} must appear once in {values.tolist()}")
-    b0, b1 = a0[matches[0]], a1[matches[0]]
+    base = _base_index(values, base_value)
+    b0, b1 = a0[base], a1[base]
     if b1 <= 0.0:
         nan = np.full(values.shape, np.nan)
         return nan, nan.copy()

@@ -10,8 +10,10 @@ Dataset.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import xarray as xr
@@ -34,8 +36,32 @@ from gearrotor.io.config import Config
 from gearrotor.system.coupling import engine_friction_weights, hook_channels, tribology_coupling
 from gearrotor.system.mesh_parameters import mesh_parameters_from_config
 from gearrotor.system.model import GearRotorSystem
+from gearrotor.tribology.friction import XuExtrapolationWarning
 
 SECTIONS = ("mesh_period", "pinion_revolution", "common_period")
+
+_T = TypeVar("_T")
+
+
+def noting_xu_extrapolation(run: Callable[[], _T]) -> tuple[_T, bool]:
+    """``run()`` with its XuExtrapolationWarning kept quiet: (its result, whether it warned).
+
+    A sweep or a map would print the warning at every point; its points store it as
+    ``xu_extrapolated`` instead.  Any other warning of ``run`` is issued again as it came.
+
+    >>> def run():
+    ...     warnings.warn("outside 40 m/s", XuExtrapolationWarning)
+    ...     return 3
+    >>> noting_xu_extrapolation(run)
+    (3, True)
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", XuExtrapolationWarning)
+        value = run()
+    for item in caught:
+        if not issubclass(item.category, XuExtrapolationWarning):
+            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
+    return value, any(issubclass(w.category, XuExtrapolationWarning) for w in caught)
 
 
 @dataclass(frozen=True)

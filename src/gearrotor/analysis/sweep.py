@@ -41,7 +41,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -66,6 +66,7 @@ __all__ = [
     "SweepError",
     "SweepPlan",
     "check_axes",
+    "options_code_version",
     "parse_axes",
     "parse_axis",
     "sweep_axis",
@@ -81,6 +82,23 @@ class PointFunction(Protocol):
 
     def __call__(self, config: Config, coords: Mapping[str, float],
                  initial_state: np.ndarray | None) -> tuple[Mapping[str, Any], Any]: ...
+
+
+def options_code_version(version: str, options, *, leave_out: tuple[str, ...] = ()) -> str:
+    """``version`` and every field of the dataclass ``options`` but ``leave_out``, sorted.
+
+    The ``code_version`` of a sweep's identity (``run_sweep(code_version=...)``): a store
+    made by another version of the point function, or with other options, is not resumed.
+
+    >>> @dataclass
+    ... class Options:
+    ...     record: int = 200
+    ...     method: str = "kernel"
+    >>> options_code_version("demo-1", Options())
+    'demo-1;method=kernel;record=200'
+    """
+    fields = ";".join(f"{k}={v}" for k, v in sorted(asdict(options).items()) if k not in leave_out)
+    return f"{version};{fields}"
 
 
 # ------------------------------------------------------------------ plan
