@@ -35,6 +35,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
 from gearrotor.geometry.involute import positive_float
 
 __all__ = [
@@ -68,6 +69,25 @@ class ContactLines(NamedTuple):
     length: np.ndarray
 
 
+# The arguments of the functions of one pair's contact lines (filled in by fill_docstrings
+# below the last of them).
+_MESH_PHASE = """\
+mesh_phase : float or array_like
+    Fraction of a mesh period [-]; any real, reduced modulo 1 (so everything is periodic
+    with period 1).
+"""
+_PAIR = """\
+path_length : float
+    Length of the path of contact g_alpha [m].
+face_width : float
+    Face width b [m].
+base_helix_angle : float
+    Base helix angle beta_b, 0 for spur gears [rad].
+base_pitch : float
+    Transverse base pitch p_bt [m].
+"""
+
+
 def _check_parameters(path_length, face_width, base_helix_angle, base_pitch):
     g = positive_float("path_length", path_length, "m")
     b = positive_float("face_width", face_width, "m")
@@ -83,14 +103,7 @@ def default_line_count(*, path_length, face_width, base_helix_angle, base_pitch)
 
     Parameters
     ----------
-    path_length : float
-        Length of the path of contact g_alpha [m].
-    face_width : float
-        Face width b [m].
-    base_helix_angle : float
-        Base helix angle beta_b [rad].
-    base_pitch : float
-        Transverse base pitch p_bt [m].
+    {pair}
 
     Returns
     -------
@@ -120,17 +133,8 @@ def contact_line_segments(
 
     Parameters
     ----------
-    mesh_phase : float or array_like
-        Fraction of a mesh period [-]; any real, reduced modulo 1 (so everything is periodic
-        with period 1).
-    path_length : float
-        Length of the path of contact g_alpha [m].
-    face_width : float
-        Face width b [m].
-    base_helix_angle : float
-        Base helix angle beta_b, 0 for spur gears [rad].
-    base_pitch : float
-        Transverse base pitch p_bt [m].
+    {mesh_phase}
+    {pair}
     max_lines : int, optional
         Number of line slots; default ``ceil(eps_alpha + eps_beta) + 1``.  Must be at least
         ``floor(eps_alpha + eps_beta) + 1``, the most lines that can be present.
@@ -246,16 +250,8 @@ def contact_line_length(
 
     Parameters
     ----------
-    mesh_phase : float or array_like
-        Fraction of a mesh period [-] (reduced modulo 1).
-    path_length : float
-        g_alpha [m].
-    face_width : float
-        b [m].
-    base_helix_angle : float
-        beta_b [rad].
-    base_pitch : float
-        p_bt [m].
+    {mesh_phase}
+    {pair}
 
     Returns
     -------
@@ -293,16 +289,8 @@ def contact_line_length_split(
 
     Parameters
     ----------
-    mesh_phase : float or array_like
-        Fraction of a mesh period [-] (reduced modulo 1).
-    path_length : float
-        g_alpha [m].
-    face_width : float
-        b [m].
-    base_helix_angle : float
-        beta_b [rad].
-    base_pitch : float
-        p_bt [m].
+    {mesh_phase}
+    {pair}
     pitch_position : float
         x_P = s_C - s_A [m].
 
@@ -336,6 +324,10 @@ def contact_line_length_split(
     if above.ndim == 0:
         return float(above), float(below)
     return above, below
+
+
+fill_docstrings(default_line_count, contact_line_segments, contact_line_length,
+                contact_line_length_split, mesh_phase=_MESH_PHASE, pair=_PAIR)
 
 
 def _pair_kwargs(geometry):

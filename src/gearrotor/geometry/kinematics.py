@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
+
 __all__ = [
     "radii_of_curvature",
     "surface_velocities",
@@ -25,6 +27,17 @@ __all__ = [
     "slide_to_roll_ratio",
     "normal_relative_radius",
 ]
+
+
+# The parameters of the three functions of the two surface velocities (filled in by
+# fill_docstrings below them).
+_VELOCITIES = """\
+Parameters
+----------
+velocity_1, velocity_2 : float or array_like
+    Surface velocities of the pinion and wheel flanks, as :func:`surface_velocities`
+    returns them [m/s].
+"""
 
 
 def radii_of_curvature(position, line_of_action_length):
@@ -110,10 +123,7 @@ def surface_velocities(position, line_of_action_length, pinion_speed, gear_ratio
 def sliding_velocity(velocity_1, velocity_2):
     """Sliding velocity between the two flanks.
 
-    Parameters
-    ----------
-    velocity_1, velocity_2 : float or array_like
-        Surface velocities of the pinion and wheel flanks [m/s].
+    {parameters}
 
     Returns
     -------
@@ -136,10 +146,7 @@ def sliding_velocity(velocity_1, velocity_2):
 def entrainment_velocity(velocity_1, velocity_2):
     """Mean entrainment (rolling) velocity u = (v1 + v2)/2.
 
-    Parameters
-    ----------
-    velocity_1, velocity_2 : float or array_like
-        Surface velocities of the pinion and wheel flanks [m/s].
+    {parameters}
 
     Returns
     -------
@@ -162,10 +169,7 @@ def entrainment_velocity(velocity_1, velocity_2):
 def slide_to_roll_ratio(velocity_1, velocity_2):
     """Slide-to-roll ratio SR = (v1 − v2)/u with u = (v1 + v2)/2.
 
-    Parameters
-    ----------
-    velocity_1, velocity_2 : float or array_like
-        Surface velocities of the pinion and wheel flanks [m/s].
+    {parameters}
 
     Returns
     -------
@@ -190,6 +194,10 @@ def slide_to_roll_ratio(velocity_1, velocity_2):
     u = 0.5 * (v1 + v2)
     has_rolling = u != 0.0
     return np.where(has_rolling, (v1 - v2) / np.where(has_rolling, u, 1.0), 0.0)[()]
+
+
+fill_docstrings(sliding_velocity, entrainment_velocity, slide_to_roll_ratio,
+                parameters=_VELOCITIES)
 
 
 def normal_relative_radius(rho_1, rho_2, base_helix_angle):

@@ -17,6 +17,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
+from gearrotor.docstrings import fill_docstrings
+
 __all__ = [
     "DOWSON_HIGGINSON_COEFFICIENT",
     "FILM_SHARE_FIT",
@@ -205,6 +207,15 @@ def film_thickness_ratio(min_film_thickness, roughness_1, roughness_2):
     )
 
 
+# The parameters of the four functions of the film thickness ratio alone (filled in by
+# fill_docstrings below the last of them).  Each gives at λ < 0 its value at λ = 0.
+_FILM_RATIO = """\
+Parameters
+----------
+film_ratio : float or array_like
+    Film thickness ratio λ [-]; negative values are treated as 0.
+"""
+
 #: Constants (a, p, c, q) of the load-sharing fit f(λ) = a λ^p / (1 + c λ^q) of Eq. (14) [-].
 FILM_SHARE_FIT = (1.21, 0.64, 0.37, 1.26)
 
@@ -212,10 +223,7 @@ FILM_SHARE_FIT = (1.21, 0.64, 0.37, 1.26)
 def film_load_share_fit_terms(film_ratio):
     """The two power terms of the load-sharing fit, a λ^p and c λ^q.
 
-    Parameters
-    ----------
-    film_ratio : float or array_like
-        Film thickness ratio λ [-]; negative values are treated as 0.
+    {parameters}
 
     Returns
     -------
@@ -245,10 +253,7 @@ def film_load_share_fit_terms(film_ratio):
 def film_load_share_fit(film_ratio):
     """Film's share of the load, the fit f(λ) = 1.21 λ^0.64 / (1 + 0.37 λ^1.26).
 
-    Parameters
-    ----------
-    film_ratio : float or array_like
-        Film thickness ratio λ [-]; negative values are treated as 0.
+    {parameters}
 
     Returns
     -------
@@ -280,10 +285,7 @@ FILM_SHARE_FIT_FIRST_ZERO = float(
 def asperity_load_share_continuous(film_ratio):
     """Asperity share of the load s_c, continuous form (recommended default).
 
-    Parameters
-    ----------
-    film_ratio : float or array_like
-        Film thickness ratio λ [-].
+    {parameters}
 
     Returns
     -------
@@ -316,10 +318,7 @@ def asperity_load_share_continuous(film_ratio):
 def asperity_load_share_paper(film_ratio):
     """Asperity share of the load s_c, the paper's piecewise Eq. (14) as printed.
 
-    Parameters
-    ----------
-    film_ratio : float or array_like
-        Film thickness ratio λ [-].
+    {parameters}
 
     Returns
     -------
@@ -336,11 +335,23 @@ def asperity_load_share_paper(film_ratio):
 
     Examples
     --------
-    >>> print(f"{asperity_load_share_paper(3.0):.5f}")
-    0.01322
-    >>> print(asperity_load_share_paper(0.999), asperity_load_share_paper(3.001))
-    1.0 0.0
+    On both sides of its jumps, against the continuous form
+    (:func:`asperity_load_share_continuous`):
+
+    >>> for lam in (0.999, 1.0, 2.0, 3.0, 3.001):
+    ...     paper = asperity_load_share_paper(lam)
+    ...     print(f"{lam:5}: {paper:.5f} {asperity_load_share_continuous(lam):.5f}")
+    0.999: 1.00000 0.11705
+      1.0: 0.11679 0.11679
+      2.0: 0.00029 0.00029
+      3.0: 0.01322 0.00000
+    3.001: 0.00000 0.00000
     """
     lam = np.asarray(film_ratio, dtype=float)
     fit = 1.0 - film_load_share_fit(np.clip(lam, 1.0, 3.0))
     return np.where(lam < 1.0, 1.0, np.where(lam > 3.0, 0.0, fit))[()]
+
+
+fill_docstrings(film_load_share_fit_terms, film_load_share_fit,
+                asperity_load_share_continuous, asperity_load_share_paper,
+                parameters=_FILM_RATIO)

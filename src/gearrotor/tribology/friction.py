@@ -20,6 +20,8 @@ import warnings
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
+
 __all__ = [
     "XU_B1",
     "XU_B2",
@@ -66,6 +68,16 @@ class XuExtrapolationWarning(UserWarning):
     """The Xu et al. (2007) regression is evaluated outside its fitted range."""
 
 
+# The first two arguments of both functions of Xu's regression (filled in by
+# fill_docstrings below them).
+_PRESSURE_SLIDING = """\
+max_hertz_pressure : float or array_like
+    Maximum Hertz pressure p_H [Pa] (≥ 0).
+slide_to_roll_ratio : float or array_like
+    Slide-to-roll ratio SR = (v1 − v2)/u [-]; its magnitude is used.
+"""
+
+
 def _friction_coefficient_xu_regression(
     hertz_pressure_gpa, slide_to_roll, entrainment_m_s, viscosity_mpa_s, radius_m, roughness_um
 ):
@@ -100,10 +112,7 @@ def friction_coefficient_ehl_xu(
 
     Parameters
     ----------
-    max_hertz_pressure : float or array_like
-        Maximum Hertz pressure p_H [Pa] (≥ 0).
-    slide_to_roll_ratio : float or array_like
-        Slide-to-roll ratio SR = (v1 − v2)/u [-]; its magnitude is used.
+    {pressure_sliding}
     entrainment_velocity : float or array_like
         Mean entrainment velocity u = (v1 + v2)/2 [m/s]; its magnitude is used.
     viscosity : float or array_like
@@ -181,10 +190,7 @@ def xu_pressure_sliding_group(max_hertz_pressure, slide_to_roll_ratio):
 
     Parameters
     ----------
-    max_hertz_pressure : float or array_like
-        Maximum Hertz pressure p_H [Pa].
-    slide_to_roll_ratio : float or array_like
-        Slide-to-roll ratio SR [-]; its magnitude is used.
+    {pressure_sliding}
 
     Returns
     -------
@@ -205,6 +211,10 @@ def xu_pressure_sliding_group(max_hertz_pressure, slide_to_roll_ratio):
     """
     sr = np.abs(np.asarray(slide_to_roll_ratio, dtype=float))
     return (sr * (np.asarray(max_hertz_pressure, dtype=float) * 1e-9))[()]
+
+
+fill_docstrings(friction_coefficient_ehl_xu, xu_pressure_sliding_group,
+                pressure_sliding=_PRESSURE_SLIDING)
 
 
 def friction_coefficient_mixed(asperity_share, boundary_friction, ehl_friction):

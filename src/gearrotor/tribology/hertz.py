@@ -14,7 +14,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
+
 __all__ = ["reduced_modulus", "hertz_half_width_line", "hertz_peak_pressure_line"]
+
+# The parameters of the two line-contact functions (filled in by fill_docstrings below
+# them).
+_LINE_CONTACT = """\
+Parameters
+----------
+load_per_length : float or array_like
+    Normal load per length of contact line w' [N/m].
+relative_radius : float or array_like
+    Relative radius of curvature R [m].
+reduced_modulus : float or array_like
+    Reduced modulus E' = 2/[(1−ν1²)/E1 + (1−ν2²)/E2] [Pa] (:func:`reduced_modulus`).
+"""
 
 
 def reduced_modulus(youngs_modulus_1, poisson_ratio_1, youngs_modulus_2, poisson_ratio_2):
@@ -54,14 +69,7 @@ def reduced_modulus(youngs_modulus_1, poisson_ratio_1, youngs_modulus_2, poisson
 def hertz_half_width_line(load_per_length, relative_radius, reduced_modulus):
     """Semi-width b_H of the Hertzian contact band of a line contact.
 
-    Parameters
-    ----------
-    load_per_length : float or array_like
-        Normal load per length of contact line w' [N/m].
-    relative_radius : float or array_like
-        Relative radius of curvature R [m].
-    reduced_modulus : float or array_like
-        Reduced modulus E' = 2/[(1−ν1²)/E1 + (1−ν2²)/E2] [Pa].
+    {parameters}
 
     Returns
     -------
@@ -89,14 +97,7 @@ def hertz_half_width_line(load_per_length, relative_radius, reduced_modulus):
 def hertz_peak_pressure_line(load_per_length, relative_radius, reduced_modulus):
     """Maximum Hertz pressure p_H of a line contact.
 
-    Parameters
-    ----------
-    load_per_length : float or array_like
-        Normal load per length of contact line w' [N/m].
-    relative_radius : float or array_like
-        Relative radius of curvature R [m].
-    reduced_modulus : float or array_like
-        Reduced modulus E' [Pa].
+    {parameters}
 
     Returns
     -------
@@ -117,3 +118,6 @@ def hertz_peak_pressure_line(load_per_length, relative_radius, reduced_modulus):
     """
     load = np.maximum(load_per_length, 0.0)
     return np.sqrt(load * reduced_modulus / (2.0 * np.pi * relative_radius))
+
+
+fill_docstrings(hertz_half_width_line, hertz_peak_pressure_line, parameters=_LINE_CONTACT)

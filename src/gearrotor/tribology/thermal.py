@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
+
 __all__ = [
     "reference_angular_tooth_thickness",
     "tooth_thickness_quantity",
@@ -28,6 +30,22 @@ __all__ = [
     "thermal_stiffness",
     "tooth_force",
 ]
+
+# Arguments that several functions below take (filled in by fill_docstrings at the end).
+_ARGUMENTS = {
+    "base_radius": """\
+base_radius : float or array_like
+    Base radius r_b [m].
+""",
+    "thickening": """\
+thickening : float or array_like
+    Thermal thickening e_T = |σ1| + |σ2| [m] (≥ 0, :func:`thermal_thickening`).
+""",
+    "mesh_force": """\
+mesh_force : float or array_like
+    Mesh force F_m [N].
+""",
+}
 
 
 def _involute(angle):
@@ -81,8 +99,7 @@ def tooth_thickness_quantity(base_radius, angular_tooth_thickness):
 
     Parameters
     ----------
-    base_radius : float or array_like
-        Base radius r_b [m].
+    {base_radius}
     angular_tooth_thickness : float or array_like
         Angular tooth thickness at the reference circle s/r [rad]
         (:func:`reference_angular_tooth_thickness`).
@@ -120,8 +137,7 @@ def base_circle_growth_gou(
 
     Parameters
     ----------
-    base_radius : float or array_like
-        Base radius r_b [m].
+    {base_radius}
     shaft_radius : float or array_like
         Radius r_0 of the shaft under the gear [m], r_0 < r_b.
     bulk_temperature_rise : float or array_like
@@ -192,8 +208,7 @@ def profile_deformation_gou(
     temperature_rise : float or array_like
         Contact temperature rise ΔT over the reference temperature [K]
         (:func:`gearrotor.tribology.flash.contact_temperature`).
-    base_radius : float or array_like
-        Base radius r_b [m].
+    {base_radius}
     base_circle_growth : float or array_like
         Base-circle growth u_b [m] (:func:`base_circle_growth_gou`).
     tip_pressure_angle : float or array_like
@@ -290,8 +305,7 @@ def thermal_force(stiffness, thickening):
     ----------
     stiffness : float or array_like
         Mesh stiffness k [N/m] (the composed stiffness of Eq. 8).
-    thickening : float or array_like
-        Thermal thickening e_T = |σ1| + |σ2| [m].
+    {thickening}
 
     Returns
     -------
@@ -317,10 +331,8 @@ def thermal_stiffness(mesh_force, thickening):
 
     Parameters
     ----------
-    mesh_force : float or array_like
-        Mesh force F_m [N].
-    thickening : float or array_like
-        Thermal thickening e_T [m] (≥ 0).
+    {mesh_force}
+    {thickening}
 
     Returns
     -------
@@ -356,8 +368,7 @@ def tooth_force(mesh_force, thermal_force):
 
     Parameters
     ----------
-    mesh_force : float or array_like
-        Mesh force F_m [N].
+    {mesh_force}
     thermal_force : float or array_like
         Thermal force F_T [N].
 
@@ -376,3 +387,7 @@ def tooth_force(mesh_force, thermal_force):
     82700 N
     """
     return np.asarray(mesh_force, dtype=float) + np.asarray(thermal_force, dtype=float)
+
+
+fill_docstrings(tooth_thickness_quantity, base_circle_growth_gou, profile_deformation_gou,
+                thermal_force, thermal_stiffness, tooth_force, **_ARGUMENTS)
