@@ -315,11 +315,8 @@ def mesh_stiffness_iso6336(
 
     Examples
     --------
-    >>> from gearrotor.geometry.involute import gear_pair_geometry
-    >>> g = gear_pair_geometry(teeth=(29, 129), normal_module=4.5e-3,
-    ...     normal_pressure_angle=np.deg2rad(20.0), helix_angle=np.deg2rad(13.0),
-    ...     face_width=0.13, profile_shift=(1.0, 1.0))
-    >>> round(mesh_stiffness_iso6336(g) / 1e9, 4)
+    >>> from gearrotor.geometry.involute import gear_pair_wang_2021
+    >>> round(mesh_stiffness_iso6336(gear_pair_wang_2021()) / 1e9, 4)
     2.8946
     """
     _warn_contact_ratio_range(geometry)
@@ -359,12 +356,13 @@ def mesh_stiffness_paper_eq6(geometry):
 
     Examples
     --------
-    >>> from gearrotor.geometry.involute import gear_pair_geometry
-    >>> g = gear_pair_geometry(teeth=(29, 129), normal_module=4.5e-3,
-    ...     normal_pressure_angle=np.deg2rad(20.0), helix_angle=np.deg2rad(13.0),
-    ...     face_width=0.13, profile_shift=(1.0, 1.0))
-    >>> round(mesh_stiffness_paper_eq6(g) / 1e9, 4)
-    3.8086
+    The paper's pair, and the ratio 1/0.760 to the ISO value:
+
+    >>> from gearrotor.geometry.involute import gear_pair_wang_2021
+    >>> g = gear_pair_wang_2021()
+    >>> k_m = mesh_stiffness_paper_eq6(g)
+    >>> round(k_m / 1e9, 4), round(k_m / mesh_stiffness_iso6336(g), 3)
+    (3.8086, 1.316)
     """
     q = single_tooth_flexibility_iso6336(*_geometry_flexibility_arguments(geometry))
     return float((0.75 * geometry.transverse_contact_ratio + 0.25) * geometry.face_width / q)
@@ -418,10 +416,8 @@ def stiffness_harmonics_from_contact_lines(geometry, n_harmonics=1, n_phase=512)
 
     Examples
     --------
-    >>> from gearrotor.geometry.involute import gear_pair_geometry
-    >>> g = gear_pair_geometry(teeth=(29, 129), normal_module=4.5e-3,
-    ...     normal_pressure_angle=np.deg2rad(20.0), helix_angle=np.deg2rad(13.0),
-    ...     face_width=0.13, profile_shift=(1.0, 1.0))
+    >>> from gearrotor.geometry.involute import gear_pair_wang_2021
+    >>> g = gear_pair_wang_2021()
     >>> h = stiffness_harmonics_from_contact_lines(g)
     >>> round(float(np.hypot(h.relative_cos[0], h.relative_sin[0])) * 100, 2)
     1.38

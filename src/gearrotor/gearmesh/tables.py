@@ -294,11 +294,9 @@ def mesh_tables(geometry: GearPairGeometry, parameters: MeshParameters, *, n_pha
 
     Examples
     --------
-    >>> from gearrotor.geometry.involute import gear_pair_geometry
+    >>> from gearrotor.geometry.involute import gear_pair_wang_2021
     >>> from gearrotor.gearmesh.parameters import _EXAMPLE
-    >>> g = gear_pair_geometry(teeth=(29, 129), normal_module=4.5e-3,
-    ...     normal_pressure_angle=np.deg2rad(20.0), helix_angle=np.deg2rad(13.0),
-    ...     face_width=0.13, profile_shift=(1.0, 1.0))
+    >>> g = gear_pair_wang_2021()
     >>> t = mesh_tables(g, _EXAMPLE, n_phase=64, points_per_line=4)
     >>> t.weight.shape, round(float(t.weight.sum(axis=1).mean()) * 1e3, 2)
     ((64, 50), 202.03)

@@ -358,10 +358,8 @@ def contact_lines_for_pair(geometry, mesh_phase, *, max_lines=None) -> ContactLi
 
     Examples
     --------
-    >>> from gearrotor.geometry.involute import gear_pair_geometry
-    >>> g = gear_pair_geometry(teeth=(29, 129), normal_module=4.5e-3,
-    ...     normal_pressure_angle=np.deg2rad(20.0), helix_angle=np.deg2rad(13.0),
-    ...     face_width=0.13, profile_shift=(1.0, 1.0))
+    >>> from gearrotor.geometry.involute import gear_pair_wang_2021
+    >>> g = gear_pair_wang_2021()
     >>> lines = contact_lines_for_pair(g, np.linspace(0.0, 1.0, 1000, endpoint=False))
     >>> round(float(lines.length.sum(axis=-1).mean()) * 1e3, 2)
     202.03

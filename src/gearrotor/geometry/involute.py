@@ -24,6 +24,7 @@ import numpy as np
 __all__ = [
     "GearPairGeometry",
     "gear_pair_geometry",
+    "gear_pair_wang_2021",
     "involute",
     "pair_of_floats",
     "positive_float",
@@ -359,6 +360,8 @@ def gear_pair_geometry(
 
     Examples
     --------
+    The pair of the paper (:func:`gear_pair_wang_2021`):
+
     >>> g = gear_pair_geometry(teeth=(29, 129), normal_module=4.5e-3,
     ...     normal_pressure_angle=np.deg2rad(20.0), helix_angle=np.deg2rad(13.0),
     ...     face_width=0.13, profile_shift=(1.0, 1.0))
@@ -487,3 +490,36 @@ def gear_pair_geometry(
         ),
         min_profile_shift_no_undercut=(x_min(z1, ha1), x_min(z2, ha2)),
     )
+
+
+def gear_pair_wang_2021(**changes) -> GearPairGeometry:
+    """The helical pair of the paper's Table 2 (Wang et al. 2021) [2]_.
+
+    Parameters
+    ----------
+    **changes
+        Keyword arguments of :func:`gear_pair_geometry` that replace the paper's values
+        (e.g. ``tip_shortening=True``).
+
+    Returns
+    -------
+    GearPairGeometry
+        z = 29/129, m_n = 4.5 mm, alpha_n = 20 deg, beta = 13 deg, b = 130 mm,
+        x = 1.0/1.0, standard addendum (1.0) and dedendum (1.25), no tip shortening.
+
+    Notes
+    -----
+    The examples of the geometry and the gear mesh use it; the example configuration
+    (examples/caes_expander.toml) holds the same pair.
+
+    Examples
+    --------
+    >>> g = gear_pair_wang_2021()
+    >>> g.teeth, round(g.transverse_contact_ratio, 4)
+    ((29, 129), 1.5189)
+    >>> round(gear_pair_wang_2021(tip_shortening=True).transverse_contact_ratio, 4)
+    1.3212
+    """
+    paper = dict(teeth=(29, 129), normal_module=4.5e-3, normal_pressure_angle=math.radians(20.0),
+                 helix_angle=math.radians(13.0), face_width=0.13, profile_shift=(1.0, 1.0))
+    return gear_pair_geometry(**{**paper, **changes})
