@@ -35,6 +35,8 @@ import math
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
+
 __all__ = [
     "SPEED_RANGES",
     "dynamic_factor_coefficients_iso6336",
@@ -55,18 +57,36 @@ SPEED_RANGES = ("subcritical", "main resonance", "intermediate", "supercritical"
 _N_PER_MM = 1e3  # N/m per N/mm
 _UM = 1e-6
 
+# The parameters of the two ISO 1328-1 deviations (filled in by fill_docstrings below them).
+_ISO1328_PARAMETERS = """\
+Parameters
+----------
+normal_module : float or array_like
+    m_n [m].
+reference_diameter : float or array_like
+    d [m].
+grade : int or array_like
+    Accuracy grade Q, 0 (finest) to 12 [-].
+"""
+
+
+def _iso1328_deviation(grade_5_value, normal_module, reference_diameter, grade):
+    """An ISO 1328-1:1995 deviation for grade Q, g(m_n, d) 2^(0.5 (Q - 5)) [m].
+
+    ``grade_5_value(m, d)`` is the standard's formula of grade 5 in um, with m_n and d in
+    mm; the standard steps from grade to grade by sqrt 2.  The value is not rounded (module
+    docstring).
+    """
+    m = np.asarray(normal_module, dtype=float) * 1e3
+    d = np.asarray(reference_diameter, dtype=float) * 1e3
+    q = np.asarray(grade, dtype=float)
+    return (grade_5_value(m, d) * 2.0 ** (0.5 * (q - 5.0)) * _UM)[()]
+
 
 def pitch_deviation_iso1328(normal_module, reference_diameter, grade):
     """Single pitch deviation f_pt of ISO 1328-1:1995 for an accuracy grade.
 
-    Parameters
-    ----------
-    normal_module : float or array_like
-        m_n [m].
-    reference_diameter : float or array_like
-        d [m].
-    grade : int or array_like
-        Accuracy grade Q, 0 (finest) to 12 [-].
+    {parameters}
 
     Returns
     -------
@@ -87,23 +107,15 @@ def pitch_deviation_iso1328(normal_module, reference_diameter, grade):
     >>> print(f"{pitch_deviation_iso1328(4.5e-3, 0.13393, 5) * 1e6:.3f} um")
     6.739 um
     """
-    m = np.asarray(normal_module, dtype=float) * 1e3
-    d = np.asarray(reference_diameter, dtype=float) * 1e3
-    q = np.asarray(grade, dtype=float)
-    return ((0.3 * (m + 0.4 * np.sqrt(d)) + 4.0) * 2.0 ** (0.5 * (q - 5.0)) * _UM)[()]
+    return _iso1328_deviation(
+        lambda m, d: 0.3 * (m + 0.4 * np.sqrt(d)) + 4.0, normal_module, reference_diameter,
+        grade)
 
 
 def profile_form_deviation_iso1328(normal_module, reference_diameter, grade):
     """Profile form deviation f_f_alpha of ISO 1328-1:1995 for an accuracy grade.
 
-    Parameters
-    ----------
-    normal_module : float or array_like
-        m_n [m].
-    reference_diameter : float or array_like
-        d [m].
-    grade : int or array_like
-        Accuracy grade Q [-].
+    {parameters}
 
     Returns
     -------
@@ -120,10 +132,13 @@ def profile_form_deviation_iso1328(normal_module, reference_diameter, grade):
     >>> print(f"{profile_form_deviation_iso1328(4.5e-3, 0.13393, 5) * 1e6:.3f} um")
     7.771 um
     """
-    m = np.asarray(normal_module, dtype=float) * 1e3
-    d = np.asarray(reference_diameter, dtype=float) * 1e3
-    q = np.asarray(grade, dtype=float)
-    return ((2.5 * np.sqrt(m) + 0.17 * np.sqrt(d) + 0.5) * 2.0 ** (0.5 * (q - 5.0)) * _UM)[()]
+    return _iso1328_deviation(
+        lambda m, d: 2.5 * np.sqrt(m) + 0.17 * np.sqrt(d) + 0.5, normal_module,
+        reference_diameter, grade)
+
+
+fill_docstrings(pitch_deviation_iso1328, profile_form_deviation_iso1328,
+                parameters=_ISO1328_PARAMETERS)
 
 
 def running_in_allowance_case_hardened_iso6336(deviation):
