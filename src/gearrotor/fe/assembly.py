@@ -15,11 +15,14 @@ from numbers import Integral, Real
 
 import numpy as np
 
+from gearrotor.docstrings import fill_docstrings
 from gearrotor.fe.dofmap import DofMap
 from gearrotor.fe.elements import (
     DOFS_PER_NODE,
     circular_section,
     linear_bearing,
+    read_only_array,
+    read_only_arrays,
     rigid_disk,
     shaft_element_timoshenko,
     torsional_spring,
@@ -39,6 +42,13 @@ __all__ = [
     "combine_rotors",
     "spin_ratio_external_gears",
 ]
+
+# Arguments that several classes and functions below take (filled in by fill_docstrings
+# after assemble_rotor).
+_ARGUMENTS = {
+    "node": "node : int\n    Local node number, >= 1.",
+    "start_position": "start_position : float\n    Axial position of node 1 [m].",
+}
 
 
 def _positive(owner: str, name: str, value, *, allow_zero: bool = False) -> float:
@@ -133,8 +143,7 @@ def mesh_sections(sections: Sequence[ShaftSection], start_position: float = 0.0)
     ----------
     sections : sequence of ShaftSection
         Sections from the first node to the last.
-    start_position : float
-        Axial position of node 1 [m].
+    {start_position}
 
     Returns
     -------
@@ -171,8 +180,7 @@ class Disk:
 
     Parameters
     ----------
-    node : int
-        Local node number, >= 1.
+    {node}
     mass : float
         Mass, >= 0 [kg].
     polar_inertia : float
@@ -198,8 +206,7 @@ class Bearing:
 
     Parameters
     ----------
-    node : int
-        Local node number, >= 1.
+    {node}
     kxx, kyy, kxy, kyx : float
         Stiffness coefficients [N/m]; direct ones >= 0.
     cxx, cyy, cxy, cyx : float
@@ -232,8 +239,7 @@ class TorsionalSupport:
 
     Parameters
     ----------
-    node : int
-        Local node number, >= 1.
+    {node}
     stiffness : float
         >= 0 [N m/rad].
     damping : float
@@ -354,12 +360,6 @@ def _check_types(name: str, items, kind: type) -> tuple:
     return items
 
 
-def _read_only(array: np.ndarray) -> np.ndarray:
-    array = np.array(array, dtype=float, order="C")
-    array.setflags(write=False)
-    return array
-
-
 def assemble_rotor(
     sections: Sequence[ShaftSection],
     *,
@@ -393,8 +393,7 @@ def assemble_rotor(
         Torsional springs to the ground on local nodes.
     shear_deformation, rotary_inertia : bool
         Passed to :func:`~gearrotor.fe.elements.shaft_element_timoshenko`.
-    start_position : float
-        Axial position of node 1 [m].
+    {start_position}
 
     Returns
     -------
@@ -466,21 +465,21 @@ def assemble_rotor(
         damping += scatter_element_matrices(spring.damping, nodes, n_nodes)
 
     return RotorMatrices(
-        mass=_read_only(mass),
-        stiffness=_read_only(stiffness),
-        damping=_read_only(damping),
-        gyroscopic=_read_only(gyroscopic),
-        shaft_mass=_read_only(shaft_mass),
-        shaft_stiffness=_read_only(shaft_stiffness),
-        node_positions=_read_only(mesh.node_positions),
-        node_masses=_read_only(node_masses),
-        element_lengths=_read_only(mesh.element_lengths),
-        element_outer_diameters=_read_only(mesh.element_outer_diameters),
-        element_inner_diameters=_read_only(mesh.element_inner_diameters),
+        **read_only_arrays(
+            mass=mass, stiffness=stiffness, damping=damping, gyroscopic=gyroscopic,
+            shaft_mass=shaft_mass, shaft_stiffness=shaft_stiffness,
+            node_positions=mesh.node_positions, node_masses=node_masses,
+            element_lengths=mesh.element_lengths,
+            element_outer_diameters=mesh.element_outer_diameters,
+            element_inner_diameters=mesh.element_inner_diameters,
+        ),
         disks=disks,
         bearings=bearings,
         torsional_supports=torsional_supports,
     )
+
+
+fill_docstrings(mesh_sections, Disk, Bearing, TorsionalSupport, assemble_rotor, **_ARGUMENTS)
 
 
 def spin_ratio_external_gears(teeth_pinion: int, teeth_wheel: int) -> float:
@@ -579,7 +578,7 @@ def combine_rotors(
         out = np.zeros((dofmap.n_dofs, dofmap.n_dofs))
         out[first, first] = matrix1
         out[second, second] = matrix2
-        return _read_only(out)
+        return read_only_array(out)
 
     zeros1, zeros2 = np.zeros_like(rotor1.gyroscopic), np.zeros_like(rotor2.gyroscopic)
     gyroscopic_rotor1 = block_diagonal(rotor1.gyroscopic, zeros2)
@@ -588,7 +587,7 @@ def combine_rotors(
         mass=block_diagonal(rotor1.mass, rotor2.mass),
         stiffness=block_diagonal(rotor1.stiffness, rotor2.stiffness),
         damping=block_diagonal(rotor1.damping, rotor2.damping),
-        gyroscopic=_read_only(gyroscopic_rotor1 + float(spin_ratio) * gyroscopic_rotor2),
+        gyroscopic=read_only_array(gyroscopic_rotor1 + float(spin_ratio) * gyroscopic_rotor2),
         gyroscopic_rotor1=gyroscopic_rotor1,
         gyroscopic_rotor2=gyroscopic_rotor2,
         spin_ratio=float(spin_ratio),

@@ -62,10 +62,16 @@ _YZ_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
 _TORSION = np.array([4, 9])
 
 
-def _read_only(array: np.ndarray) -> np.ndarray:
+def read_only_array(array) -> np.ndarray:
+    """``array`` as a C-ordered float copy that cannot be written (the FE results' arrays)."""
     array = np.array(array, dtype=float, order="C")
     array.setflags(write=False)
     return array
+
+
+def read_only_arrays(**arrays) -> dict[str, np.ndarray]:
+    """:func:`read_only_array` of each keyword, for the array fields of a result."""
+    return {name: read_only_array(value) for name, value in arrays.items()}
 
 
 def _check(name: str, values: np.ndarray, valid: np.ndarray, requirement: str) -> None:
@@ -226,23 +232,13 @@ def _planar_timoshenko(length, phi):
     r2 = (1 / 10 - p / 2) * L
     r3 = (2 / 15 + p / 6 + p**2 / 3) * L**2
     r4 = (-1 / 30 - p / 6 + p**2 / 6) * L**2
-    rotary = _symmetric4(
-        r1, r2, -r1, r2,
-        r3, -r2, r4,
-        r1, -r2,
-        r3,
-    ) / (L * d**2)
+    rotary = _antisymmetric_coupling4(r1, r2, r3, r4) / (L * d**2)
 
     k1 = 12.0 + 0 * p
     k2 = 6.0 * L
     k3 = (4.0 + p) * L**2
     k4 = (2.0 - p) * L**2
-    stiffness = _symmetric4(
-        k1, k2, -k1, k2,
-        k3, -k2, k4,
-        k1, -k2,
-        k3,
-    ) / (d * L**3)
+    stiffness = _antisymmetric_coupling4(k1, k2, k3, k4) / (d * L**3)
     return translational, rotary, stiffness
 
 
@@ -260,6 +256,20 @@ def _symmetric4(a00, a01, a02, a03, a11, a12, a13, a22, a23, a33):
         out[..., row, col] = value[..., 0, 0]
         out[..., col, row] = value[..., 0, 0]
     return out
+
+
+def _antisymmetric_coupling4(a, b, c, e):
+    """The pattern of the rotary-inertia and the stiffness matrix of the planar beam.
+
+    [[a, b, -a, b], [b, c, -b, e], [-a, -b, a, -b], [b, e, -b, c]] (Nelson 1980); the
+    translational mass has a pattern of its own.
+    """
+    return _symmetric4(
+        a, b, -a, b,
+        c, -b, e,
+        a, -b,
+        c,
+    )
 
 
 def _embed_planes(xz_block, yz_block, shape):
@@ -393,13 +403,10 @@ def shaft_element_timoshenko(
     gyroscopic[..., _XZ_PLANE[:, None], _YZ_PLANE] = polar_rotary * _YZ_SIGNS[None, :]
     gyroscopic[..., _YZ_PLANE[:, None], _XZ_PLANE] = -_YZ_SIGNS[:, None] * polar_rotary
 
-    return ShaftElementMatrices(
-        mass=_read_only(mass),
-        stiffness=_read_only(stiffness),
-        gyroscopic=_read_only(gyroscopic),
-        shear_parameter=_read_only(phi),
-        shear_coefficient=_read_only(kappa),
-    )
+    return ShaftElementMatrices(**read_only_arrays(
+        mass=mass, stiffness=stiffness, gyroscopic=gyroscopic, shear_parameter=phi,
+        shear_coefficient=kappa,
+    ))
 
 
 @dataclass(frozen=True, eq=False)
@@ -463,7 +470,7 @@ def rigid_disk(mass, polar_inertia, diametral_inertia) -> RigidDiskMatrices:
     gyroscopic = np.zeros(shape + (5, 5))
     gyroscopic[..., 2, 3] = polar
     gyroscopic[..., 3, 2] = -polar
-    return RigidDiskMatrices(mass=_read_only(mass_matrix), gyroscopic=_read_only(gyroscopic))
+    return RigidDiskMatrices(**read_only_arrays(mass=mass_matrix, gyroscopic=gyroscopic))
 
 
 @dataclass(frozen=True, eq=False)
@@ -527,7 +534,7 @@ def linear_bearing(
     ):
         stiffness[..., row, col] = k_value
         damping[..., row, col] = c_value
-    return SupportMatrices(stiffness=_read_only(stiffness), damping=_read_only(damping))
+    return SupportMatrices(**read_only_arrays(stiffness=stiffness, damping=damping))
 
 
 def torsional_spring(stiffness, damping=0.0) -> SupportMatrices:
@@ -560,5 +567,5 @@ def torsional_spring(stiffness, damping=0.0) -> SupportMatrices:
     damping_matrix = np.zeros(shape + (5, 5))
     stiffness_matrix[..., 4, 4] = stiffness
     damping_matrix[..., 4, 4] = damping
-    return SupportMatrices(stiffness=_read_only(stiffness_matrix),
-                           damping=_read_only(damping_matrix))
+    return SupportMatrices(**read_only_arrays(stiffness=stiffness_matrix,
+                                              damping=damping_matrix))
