@@ -101,8 +101,7 @@ def test_hook_chain_compiled_equals_python(always, k0):
     Deflections straddle ±b_eff (both flanks and separation), loads of both signs, zero and
     non-zero thermal thickening, and a state without history (k = 0) or with one.
     """
-    from gearrotor.kernels.replay import hook_chain
-    from gearrotor.system.coupling import _hook_chain_python
+    from gearrotor.kernels.replay import hook_chain, hook_chain_python
 
     rng = np.random.default_rng(7)
     n, b_n = 4000, 50e-6
@@ -118,7 +117,7 @@ def test_hook_chain_compiled_equals_python(always, k0):
     state0 = np.array([1e-6, k0, b_n, 2e3])
     args = (d_prev, r_prev, p_prev, e_loaded, b_loaded, e_unloaded, b_unloaded, k_table,
             c_table, state0, b_n, always)
-    side_ref, fm_ref = _hook_chain_python(*args)
+    side_ref, fm_ref = hook_chain_python(*args)
     side, fm = hook_chain(*args)
     assert set(np.unique(side_ref)) == {-1, 0, 1}
     assert np.any((side_ref * p_prev > 0) & (side_ref * fm_ref > 0))  # thermal branch taken

@@ -95,27 +95,24 @@ def solve_mesh_step(
     n_compressive = int(ok0) + int(c1) + int(c2)
     n_tensile = int(ok1 and tensile1) + int(ok2 and tensile2)
     flags = 0
-    bd, br, bp, bg = 0.0, 0.0, 0.0, REGIME_NONE
     if n_compressive > 0:
-        bd, br, bp, bg = _better(ok0, d0, r0, p0, REGIME_SEPARATED, bd, br, bp, bg,
-                                 previous_regime)
-        bd, br, bp, bg = _better(c1, d1, r1, p1, REGIME_CONTACT, bd, br, bp, bg,
-                                 previous_regime)
-        bd, br, bp, bg = _better(c2, d2, r2, p2, REGIME_BACK_CONTACT, bd, br, bp, bg,
-                                 previous_regime)
+        take0, take1, take2 = ok0, c1, c2
         if n_tensile > 0:
             flags |= FLAG_TENSILE_REJECTED
         if n_compressive > 1:
             flags |= FLAG_TIE_BREAK
-    elif n_tensile > 0:
-        # 2) only tensile contact roots: the Kelvin-Voigt law itself gives P < 0
-        bd, br, bp, bg = _better(ok1, d1, r1, p1, REGIME_CONTACT, bd, br, bp, bg,
-                                 previous_regime)
-        bd, br, bp, bg = _better(ok2, d2, r2, p2, REGIME_BACK_CONTACT, bd, br, bp, bg,
-                                 previous_regime)
+    else:
+        # 2) only tensile contact roots (the Kelvin-Voigt law itself gives P < 0), or none
+        take0, take1, take2 = False, ok1, ok2
         if n_tensile > 1:
             flags |= FLAG_TIE_BREAK
-    elif contact_only and a != 0.0:
+    bd, br, bp, bg = _better(take0, d0, r0, p0, REGIME_SEPARATED, 0.0, 0.0, 0.0, REGIME_NONE,
+                             previous_regime)
+    bd, br, bp, bg = _better(take1, d1, r1, p1, REGIME_CONTACT, bd, br, bp, bg,
+                             previous_regime)
+    bd, br, bp, bg = _better(take2, d2, r2, p2, REGIME_BACK_CONTACT, bd, br, bp, bg,
+                             previous_regime)
+    if n_compressive == 0 and n_tensile == 0 and contact_only and a != 0.0:
         # 3) no root at all: grazing with the set-valued force at |delta| = b
         pg1 = (dstar - e * b) / a
         rg1 = vstar + avk * b - av * pg1

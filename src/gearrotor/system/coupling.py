@@ -58,7 +58,7 @@ from gearrotor.gearmesh.parameters import MeshOptions, MeshParameters, half_back
 from gearrotor.gearmesh.tables import MeshTables
 from gearrotor.integrate.coupling import CouplingHook
 from gearrotor.kernels import tribology as K
-from gearrotor.kernels.replay import hook_chain
+from gearrotor.kernels.replay import hook_chain, hook_chain_python
 from gearrotor.tribology import film as tribology_film
 from gearrotor.tribology.film import FILM_SHARE_FIT_FIRST_ZERO
 from gearrotor.tribology.friction import (
@@ -320,40 +320,6 @@ def _side(deflection, gap):
     return np.where(deflection > gap, 1, np.where(deflection < -gap, -1, 0))
 
 
-def _hook_chain_python(d_prev, r_prev, p_prev, e_loaded, b_loaded, e_unloaded, b_unloaded,
-                       k_table, c_table, state0, b_n, always):
-    """The reference of :func:`gearrotor.kernels.replay.hook_chain` (same arguments)."""
-    n = d_prev.size
-    side_prev = np.zeros(n, dtype=np.int64)
-    fm_prev = np.zeros(n)
-    e_loaded, b_loaded, e_unloaded, b_unloaded = (
-        a.tolist() for a in (e_loaded, b_loaded, e_unloaded, b_unloaded))
-    k_table, c_table = k_table.tolist(), c_table.tolist()
-    _, k_state, b_state, c_state = (float(v) for v in state0)
-    dp, rp, pp = d_prev.tolist(), r_prev.tolist(), p_prev.tolist()
-    for i in range(n):
-        d = dp[i]
-        if k_state == 0.0:  # no history: the mesh force without thermal effects
-            k_state, c_state = k_table[i], c_table[i]
-        s = 1 if d > b_state else (-1 if d < -b_state else 0)
-        fm = (k_state * (d - s * b_n) if s else 0.0) + (c_state * rp[i] if (s or always)
-                                                         else 0.0)
-        side_prev[i] = s
-        fm_prev[i] = fm
-        loaded = s * pp[i] > 0.0
-        e_t = e_loaded[i] if loaded else e_unloaded[i]
-        flank = s * fm
-        compliance = 1.0 / k_table[i]
-        if s and flank > 0.0 and e_t != 0.0:
-            compliance = compliance + 1.0 / (flank / e_t)
-        k_state = 1.0 / compliance
-        b_state = b_loaded[i] if loaded else b_unloaded[i]
-        c_state = c_table[i]
-        if i == 0:  # the state of step 0 is the one the hook reads for step 1
-            _, k_state, b_state, c_state = (float(v) for v in state0)
-    return side_prev, fm_prev
-
-
 def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
                   tables: MeshTables, parameters: MeshParameters, options: MeshOptions,
                   speed: float, viscosity: float, hook_state=None,
@@ -377,8 +343,8 @@ def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
         Passed to :func:`~gearrotor.gearmesh.force.mesh_state`: the NumPy reference
         (default) or the compiled reduction over the contact (the same values to
         round-off, several times faster on long records); "compiled" also runs the chain
-        of hook states with :func:`gearrotor.kernels.replay.hook_chain` instead of its
-        Python reference loop (bitwise the same).
+        of hook states with :func:`gearrotor.kernels.replay.hook_chain` instead of the same
+        loop run by the interpreter (bitwise the same).
 
     Returns
     -------
@@ -439,7 +405,7 @@ def hook_channels(*, deflection, deflection_rate, tooth_force, phase_index,
     unloaded = mesh_state(deflection=none, deflection_rate=none, phase_index=phases,
                           previous=MeshCoupling(none, none, none), **kw)
     # Chain of the hook states: flank and F_m of step n-1 (Eq. 4), k of step n (Eq. 8).
-    chain = hook_chain if integrals == "compiled" else _hook_chain_python
+    chain = hook_chain if integrals == "compiled" else hook_chain_python
     side_prev, fm_prev = chain(
         d_prev, r_prev, p_prev, np.asarray(loaded_view.thermal_thickening, dtype=float),
         np.asarray(loaded_view.effective_half_backlash, dtype=float),
