@@ -257,6 +257,9 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
     next_record = common.next_sample_steps(start, ints, strides, section_next)
     n_dof = record_rigid.shape[0]
     capacity = records.shape[1]
+    # The record of the initial state here and of each accepted step in the loop are
+    # written out twice: one helper for both (inline or not) made the loop 1.13-1.89x
+    # slower (bench/kernel_ab.py, 2026-12-23, docs/performance.md).
     if record_start:
         if n0 == next_record:
             column = status[L.STATUS_N_RECORDED]
