@@ -160,40 +160,76 @@ def _forcing_inputs(sigma, first, spec, index, table, ratio, counters, speed, ac
                                          table[1, at])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def segment_coefficients(h, shift, eigenvalues, slope, psi, outputs, rigid_gain, rigid_out,
                          record_rigid, amplification, gain, gains, chi):
     """A_i, B_i, G_m and the instantaneous gains chi for step length h (in place).
 
     The eigenvalues of the segment are lambda_i + shift * slope_i (the first-order update in
-    the speed, shift = Omega_s - Omega_b; a zero slope keeps the band's eigenvalues).
+    the speed, shift = Omega_s - Omega_b; a zero slope keeps the band's eigenvalues).  With
+    lambda = x + i y and den = 1 - h lambda / 2 = d_r + i d_i:
+
+        A = (1 + h lambda / 2) / den,  B = (h / 2) / den,  1 / den = (d_r - i d_i) / |den|^2,
+        G_m = (A + 1) B psi_m,  chi_{o,m} = sum_i Re(out_{o,i} B_i psi_{m,i}).
+
+    Written in real arithmetic, one pass over the modes per quantity, so that every pass
+    vectorises (complex division and an inner loop over the outputs do not): measured
+    ~19.5 us -> see docs/performance.md ("Run-up") on the example (139 modes, 8 inputs,
+    4 recorded DOFs), called once per segment.
     """
     n_modes = eigenvalues.shape[1]
     n_in = rigid_gain.shape[1]
     n_dof = chi.shape[0] - 2
-    for m in range(chi.shape[0]):
-        for k in range(n_in):
-            chi[m, k] = 0.0
+    half = 0.5 * h
     for i in range(n_modes):
-        lam = ((eigenvalues[0, i] + shift * slope[0, i])
-               + 1j * (eigenvalues[1, i] + shift * slope[1, i]))
-        den = 1.0 - 0.5 * h * lam
-        a = (1.0 + 0.5 * h * lam) / den
-        b = (0.5 * h) / den
-        amplification[0, i], amplification[1, i] = a.real, a.imag
-        gain[0, i], gain[1, i] = b.real, b.imag
-        w = outputs[OUT_W, i] + 1j * outputs[OUT_W + 1, i]
-        wv = outputs[OUT_WV, i] + 1j * outputs[OUT_WV + 1, i]
-        for m in range(n_in):
-            p = psi[2 * m, i] + 1j * psi[2 * m + 1, i]
-            g = (a + 1.0) * b * p
-            gains[2 * m, i], gains[2 * m + 1, i] = g.real, g.imag
-            bp = b * p
-            chi[0, m] += (w * bp).real
-            chi[1, m] += (wv * bp).real
-            for d in range(n_dof):
-                rec = outputs[OUT_DOF + 2 * d, i] + 1j * outputs[OUT_DOF + 2 * d + 1, i]
-                chi[2 + d, m] += (rec * bp).real
+        x = eigenvalues[0, i] + shift * slope[0, i]
+        y = eigenvalues[1, i] + shift * slope[1, i]
+        dr = 1.0 - half * x
+        di = -half * y
+        scale = 1.0 / (dr * dr + di * di)
+        nr = 1.0 + half * x
+        ni = half * y
+        amplification[0, i] = (nr * dr + ni * di) * scale
+        amplification[1, i] = (ni * dr - nr * di) * scale
+        gain[0, i] = half * dr * scale
+        gain[1, i] = -half * di * scale
+    gr = gain[0]
+    gi = gain[1]
+    ar = amplification[0]
+    ai = amplification[1]
+    wr = outputs[OUT_W]
+    wi = outputs[OUT_W + 1]
+    vr = outputs[OUT_WV]
+    vi = outputs[OUT_WV + 1]
+    for m in range(n_in):
+        # B psi_m into the rows of G_m first: the reductions read it, then G_m = (A + 1) B psi_m
+        pr = psi[2 * m]
+        pi = psi[2 * m + 1]
+        qr = gains[2 * m]
+        qi = gains[2 * m + 1]
+        c0 = 0.0
+        c1 = 0.0
+        for i in range(n_modes):
+            bpr = gr[i] * pr[i] - gi[i] * pi[i]
+            bpi = gr[i] * pi[i] + gi[i] * pr[i]
+            qr[i] = bpr
+            qi[i] = bpi
+            c0 += wr[i] * bpr - wi[i] * bpi
+            c1 += vr[i] * bpr - vi[i] * bpi
+        chi[0, m] = c0
+        chi[1, m] = c1
+        for d in range(n_dof):
+            rr = outputs[OUT_DOF + 2 * d]
+            ri = outputs[OUT_DOF + 2 * d + 1]
+            c = 0.0
+            for i in range(n_modes):
+                c += rr[i] * qr[i] - ri[i] * qi[i]
+            chi[2 + d, m] = c
+        for i in range(n_modes):
+            bpr = qr[i]
+            bpi = qi[i]
+            qr[i] = (ar[i] + 1.0) * bpr - ai[i] * bpi
+            qi[i] = (ar[i] + 1.0) * bpi + ai[i] * bpr
     for m in range(n_in):
         for r in range(rigid_out.shape[0]):
             chi[0, m] += 0.25 * h * h * rigid_out[r] * rigid_gain[r, m]
@@ -277,17 +313,27 @@ def _sweep8(amplification, gains, zeta, sigma, outputs):
     return dsum, vsum
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean, record_rigid):
+    """Write the channels of the current state into records[:, column].
+
+    Not inlined, so that its sums over the modes are reassociated and vectorise (the step
+    loop keeps the plain order of operations): measured 552 -> see docs/performance.md
+    ("Run-up") per record of 4 DOFs of the example, every ``record_every`` steps.
+    """
     records[REC_DEFLECTION, column] = sc[STATE_DEFLECTION]
     records[REC_RATE, column] = sc[STATE_DEFLECTION_RATE]
     records[REC_FORCE, column] = sc[STATE_TOOTH_FORCE]
     records[REC_REGIME, column] = sc[STATE_REGIME]
+    zr = zeta[0]
+    zi = zeta[1]
     for d in range(record_rigid.shape[0]):
-        value = mean[1 + d]
-        row = OUT_DOF + 2 * d
-        for i in range(zeta.shape[1]):
-            value += outputs[row, i] * zeta[0, i] - outputs[row + 1, i] * zeta[1, i]
+        rr = outputs[OUT_DOF + 2 * d]
+        ri = outputs[OUT_DOF + 2 * d + 1]
+        value = 0.0
+        for i in range(zr.shape[0]):
+            value += rr[i] * zr[i] - ri[i] * zi[i]
+        value += mean[1 + d]
         for m in range(sigma.shape[0]):
             value += chi[2 + d, m] * sigma[m]
         for r in range(record_rigid.shape[1]):
