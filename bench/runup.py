@@ -15,7 +15,13 @@ and the eigenvalue update in the band (held, "none", or first order); the 1x pea
 (amplitude, speed) and the maximum tooth force relative to the finest setting (U = 8,
 25 rpm bands, held).
 
+Part 3 (the segment length U at the default bands): U = 8 ... 1024 on three ramps at
+500 rpm/s, through the first critical speed, through the main mesh resonance and from the
+start speed (where the step length changes most within a segment); the 1x peak of node 1,
+the maximum tooth force and the peak of the mesh order of the tooth force relative to U = 8.
+
     python bench/runup.py [--repeats 3] [--skip-full] [--skip-convergence] [--settings 10]
+                          [--skip-segments]
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ from gearrotor.tribology.friction import XuExtrapolationWarning
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "caes_expander.toml"
 RPM = math.pi / 30.0
+SEGMENTS = (8, 64, 128, 256, 512, 1024)  #: U of part 3 (the first is the reference)
 
 
 def stationary_rate(cfg, system, repeats):
@@ -63,6 +70,7 @@ def full_runup(cfg, system, *, start=1000.0, end=20000.0):
 
 
 def peak_of(cfg, system, profile, options):
+    """(1x peak of node 1 [m], its speed [rpm], max P [N], mesh-order peak of P [N], result)."""
     setup = runup_problem(cfg, system, profile)
     dofs = node_dofs(system, [1])
     options = RunupOptions(segment_steps=options.segment_steps, band_width=options.band_width,
@@ -71,9 +79,30 @@ def peak_of(cfg, system, profile, options):
     result = run_runup(setup.problem, options)
     tracks = order_tracks(history_dataset(setup, options, result, dofs))
     curve = tracks["lateral_node1"].sel(order="rotor1_1x").values
+    mesh = tracks["amplitude"].sel(variable="tooth_force", order="mesh").values
     k = int(np.nanargmax(curve))
     return (float(curve[k]), float(tracks["speed"].values[k] / RPM),
-            float(np.max(result.tooth_force)), result)
+            float(np.max(result.tooth_force)), float(np.nanmax(mesh)), result)
+
+
+def segment_study(cfg, system, name, start, end):
+    """Part 3: the segment length U at the default bands, relative to U = 8."""
+    profile = linear_ramp(start=start * RPM, end=end * RPM, rate=500 * RPM)
+    rows = []
+    for u in SEGMENTS:
+        t0 = time.perf_counter()
+        amp, speed, p_max, mesh, result = peak_of(cfg, system, profile,
+                                                  RunupOptions(segment_steps=u))
+        rows.append((u, amp, speed, p_max, mesh, time.perf_counter() - t0))
+    ref = rows[0]
+    print(f"segments, {name}: {start:.0f} -> {end:.0f} rpm at 500 rpm/s, default bands, "
+          "node 1 rotor-1 1x peak, max P and the mesh-order peak of P, relative to U = 8:")
+    print("  U [steps]  peak [um]   rel.       at [rpm]  d speed  max P rel.  mesh P rel.  "
+          "wall [s]")
+    for u, amp, speed, p_max, mesh, wall in rows:
+        print(f"  {u:9d}  {amp * 1e6:9.4f}  {amp / ref[1] - 1:+.2e}  {speed:8.1f}  "
+              f"{speed - ref[2]:+7.2f}  {p_max / ref[3] - 1:+.2e}   {mesh / ref[4] - 1:+.2e}  "
+              f"{wall:8.1f}")
 
 
 def main():
@@ -83,6 +112,7 @@ def main():
     parser.add_argument("--skip-convergence", action="store_true")
     parser.add_argument("--settings", type=int, default=10,
                         help="run the first this many settings of the convergence study")
+    parser.add_argument("--skip-segments", action="store_true")
     args = parser.parse_args()
     warnings.simplefilter("ignore", XuExtrapolationWarning)
     cfg = load_config(EXAMPLE)
@@ -125,7 +155,7 @@ def main():
             options = RunupOptions(segment_steps=u, band_width=band * RPM,
                                    gyroscopic_update=update)
             t0 = time.perf_counter()
-            amp, speed, p_max, result = peak_of(cfg, system, profile, options)
+            amp, speed, p_max, _, result = peak_of(cfg, system, profile, options)
             rows.append((u, band, update, amp, speed, p_max, result.n_bands,
                          time.perf_counter() - t0))
         ref = rows[0]
@@ -136,6 +166,11 @@ def main():
             print(f"  {u:9d}  {band:10.0f}  {update:11s}  {n_bands:5d}  {amp * 1e6:9.4f}  "
                   f"{amp / ref[3] - 1:+.2e}       {speed:8.1f}  {speed - ref[4]:+13.2f}  "
                   f"{p_max / ref[5] - 1:+.2e}  {wall:8.1f}")
+
+    if not args.skip_segments:
+        segment_study(cfg, system, "first critical speed", 14500.0, 16200.0)
+        segment_study(cfg, system, "mesh resonance", 5000.0, 6500.0)
+        segment_study(cfg, system, "start", 1000.0, 2500.0)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ torque fluctuation on rotor 1: every input path of the kernel is exercised in se
 
 import math
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +25,7 @@ from gearrotor.integrate.runup import (  # noqa: E402
     forcing_layout,
     initial_runup_state,
     run_runup,
+    schedule,
 )
 from gearrotor.integrate.runup_bands import band_plan  # noqa: E402
 
@@ -60,12 +62,47 @@ def test_profile_errors_name_the_fix():
         linear_ramp(start=10.0, end=20.0, rate=0.0)
     with pytest.raises(ValueError, match="gyroscopic_update must be one of"):
         RunupOptions(gyroscopic_update="second_order")
+    with pytest.raises(ValueError, match="segment_growth must be a power of 2"):
+        RunupOptions(segment_growth=3)
 
 
-@pytest.mark.parametrize("damping_mode, friction, update", [
-    ("always", False, "first_order"), ("contact_only", False, "first_order"),
-    ("always", True, "first_order"), ("always", False, "none"), ("always", True, "none")])
-def test_kernel_equals_reference_to_round_off(damping_mode, friction, update):
+@pytest.mark.parametrize("tolerance, growth", [(4e-3, 16), (0.05, 16), (0.05, 4), (1.0, 1)])
+def test_segments_grow_only_where_the_step_length_changes_slowly(tolerance, growth):
+    """Segments of U 2^k steps (k <= log2 growth) that tile the run; over every segment longer
+    than U the exact step length h_n = t(phi_{n+1}) - t(phi_n) changes by at most the
+    tolerance (checked on the closed-form t(phi) of the ramp, first against last step);
+    growth 1 gives the fixed segments of U steps.  A ramp from 300 to 3000 rad/s: the
+    change per segment falls as 1/Omega^2, so the segments lengthen with the speed.
+    """
+    problem = toy_problem(backlash=2e-6, harmonic=0.3, damping_mode="always", friction=False)
+    problem = replace(problem, profile=linear_ramp(start=300.0, end=3000.0, rate=4000.0))
+    u = 16
+    options = RunupOptions(segment_steps=u, segment_tolerance=tolerance,
+                           segment_growth=growth)
+    sched = schedule(problem, options)
+    start = sched.segment_start
+    lengths = np.diff(start)
+    assert start[0] == 0 and start[-1] == sched.n_steps
+    ratio = lengths // u
+    assert np.all(lengths % u == 0) and np.all(ratio & (ratio - 1) == 0)
+    assert lengths.max() <= growth * u
+    if growth == 1:
+        assert np.all(lengths == u)
+        return
+    assert lengths[-1] > lengths[0]  # the ramp speeds up: the segments lengthen
+    times = problem.profile.time_at_angle(np.arange(sched.n_steps + 1) * problem.step_angle)
+    h = np.diff(times)
+    long = lengths > u
+    first, last = h[start[:-1][long]], h[start[1:][long] - 1]
+    assert np.all(np.abs(last - first) <= tolerance * first)
+    np.testing.assert_allclose(sched.segment_dt, np.diff(times[start]) / lengths, rtol=1e-12)
+
+
+@pytest.mark.parametrize("damping_mode, friction, update, tolerance", [
+    ("always", False, "first_order", 4e-3), ("contact_only", False, "first_order", 4e-3),
+    ("always", True, "first_order", 4e-3), ("always", False, "none", 4e-3),
+    ("always", True, "none", 4e-3), ("always", True, "first_order", 0.1)])
+def test_kernel_equals_reference_to_round_off(damping_mode, friction, update, tolerance):
     """Compiled modal path == dense NumPy trapezoidal rule (same discrete equations).
 
     Backlash with contact loss, time-varying stiffness, unbalance on both rotors, a torque
@@ -74,14 +111,19 @@ def test_kernel_equals_reference_to_round_off(damping_mode, friction, update):
     the reference uses no eigenbasis at all), h per segment; with ``friction`` three friction
     directions and eight inputs (the fused sweep of the example).  The two paths differ only
     in the order of floating-point operations (an eigenbasis against an LU solve): agreement
-    to 1e-9 of the largest value, as for the stationary kernels.
+    to 1e-9 of the largest value, as for the stationary kernels.  With ``tolerance`` 0.1
+    the segments have 16, 32 and 64 steps (merged where the step length changes slowly);
+    with 4e-3 (the default) they all have 16 on this fast toy ramp.
     """
     problem = toy_problem(backlash=2e-6, harmonic=0.3, damping_mode=damping_mode,
                           friction=friction)
     if friction:  # the fused eight-input sweep
         assert 1 + 3 + forcing_layout(problem)[0].shape[0] == 8
     options = RunupOptions(segment_steps=16, band_width=20.0, record_every=1,
-                           record_dofs=(0, 1, 3, 4), gyroscopic_update=update)
+                           record_dofs=(0, 1, 3, 4), gyroscopic_update=update,
+                           segment_tolerance=tolerance)
+    lengths = np.diff(schedule(problem, options).segment_start)
+    assert (np.unique(lengths).size > 1) == (tolerance > 0.01)
     kernel = run_runup(problem, options, method="kernel")
     reference = run_runup(problem, options, method="reference")
     assert kernel.n_bands > 5 and kernel.n_steps == reference.n_steps

@@ -11,10 +11,12 @@ Delta phi = 2 pi / (steps per revolution of rotor 1): the mesh phase j = n mod N
 every rotor's angle are exact integers of the step, and the time step shrinks as the speed
 rises.  What is held constant, and for how long (docs/numerics.md, "Run-up"):
 
-- over a *segment* of ``segment_steps`` steps the step length h_s, the mean of the exact
-  h_n over the segment (the segment starts and ends at its exact times), and the
-  speed-dependent hook parameters (film, friction and flash-temperature scales at the
-  segment's mean speed Delta phi / h_s);
+- over a *segment* of U 2^k steps (U = ``segment_steps``; k > 0 where the step length
+  changes by less than ``segment_tolerance`` over the longer segment, up to
+  ``segment_growth`` U steps) the step length h_s, the mean of the exact h_n over the
+  segment (the segment starts and ends at its exact times), and the speed-dependent hook
+  parameters (film, friction and flash-temperature scales at the segment's mean speed
+  Delta phi / h_s);
 - over a *band* of segments (consecutive segments whose speed lies in one interval of
   ``band_width``) the eigenvectors of (M, C + Omega_b G, K), Omega_b the band's mean segment
   speed; the eigenvalues follow each segment's speed to first order
@@ -158,7 +160,15 @@ class RunupOptions:
     Parameters
     ----------
     segment_steps : int
-        U, steps with one step length and one set of hook speed parameters (> 0).
+        U, the shortest segment: steps with one step length and one set of hook speed
+        parameters (> 0).
+    segment_growth : int
+        Segments are U 2^k steps long, at most ``segment_growth`` U (a power of 2; 1: every
+        segment has U steps).
+    segment_tolerance : float
+        A segment is longer than U only where the step length changes by at most this
+        fraction over it [-] (docs/numerics.md section 12: the default from the convergence
+        study of bench/runup.py).
     band_width : float
         Speed interval [rad/s] over which one eigenbasis is used (> 0).
     gyroscopic_update : {"first_order", "none"}
@@ -173,6 +183,8 @@ class RunupOptions:
     """
 
     segment_steps: int = 64
+    segment_growth: int = 16
+    segment_tolerance: float = 4e-3
     band_width: float = DEFAULT_BAND_WIDTH
     record_every: int = 8
     record_dofs: tuple[int, ...] = ()
@@ -185,6 +197,12 @@ class RunupOptions:
                              f"{self.gyroscopic_update!r}")
         if int(self.segment_steps) < 1:
             raise ValueError(f"segment_steps must be >= 1, got {self.segment_steps!r}")
+        growth = int(self.segment_growth)
+        if growth < 1 or growth & (growth - 1):
+            raise ValueError(f"segment_growth must be a power of 2 (1, 2, 4, ...), got "
+                             f"{self.segment_growth!r}")
+        if not self.segment_tolerance >= 0:
+            raise ValueError(f"segment_tolerance must be >= 0, got {self.segment_tolerance!r}")
         if not self.band_width > 0:
             raise ValueError(f"band_width must be > 0 rad/s, got {self.band_width!r}")
         if int(self.record_every) < 1:
@@ -200,26 +218,60 @@ class Schedule:
     segment_dt: np.ndarray  #: h_s of each segment [s]
     segment_speed: np.ndarray  #: Delta phi / h_s [rad/s]
     bands: tuple  #: (first segment, end segment, band speed [rad/s]) per band
+    segment_start: np.ndarray  #: int64[n_segments + 1]: first step of each segment, then n_steps
+
+    def whole_segments(self, steps: int) -> int:
+        """The number of segments that end at or before step ``steps``."""
+        return int(np.searchsorted(self.segment_start, steps, side="right")) - 1
+
+
+def segment_lengths(change, growth: int, tolerance: float) -> np.ndarray:
+    """Length (in base segments, a power of 2 <= ``growth``) of the segment at each start.
+
+    ``change[s]`` is the relative change of the step length over base segment s.  Base
+    segments are merged in aligned blocks of g = 2, 4, ... base segments where
+    g max(change over the block) <= ``tolerance`` (the change over the merged segment); each
+    base segment goes to its largest such block (the condition only weakens as g halves, so
+    the blocks nest).  Returns the lengths of the merged segments in order.
+    """
+    n = change.size
+    level = np.ones(n, dtype=np.int64)
+    g = 2
+    while g <= growth:
+        m = n // g
+        ok = change[:m * g].reshape(m, g).max(axis=1) * g <= tolerance
+        level[:m * g][np.repeat(ok, g)] = g
+        g *= 2
+    starts = np.flatnonzero(np.arange(n) % level == 0)
+    return level[starts]
 
 
 def schedule(problem: RunupProblem, options: RunupOptions) -> Schedule:
-    """Segments of U steps (a whole number of them) and the bands of one gyroscopic matrix."""
+    """Segments of U 2^k steps (a whole number of U) and the bands of one gyroscopic matrix."""
     u = int(options.segment_steps)
-    n_segments = int(problem.profile.total_angle / (problem.step_angle * u))
-    if n_segments < 1:
+    n_base = int(problem.profile.total_angle / (problem.step_angle * u))
+    if n_base < 1:
         raise ValueError(
             f"the profile turns rotor 1 by {problem.profile.total_angle:.3g} rad, less than one "
             f"segment of {u} steps; lengthen the profile or reduce segment_steps")
-    angles = np.arange(n_segments + 1) * (u * problem.step_angle)
-    times = problem.profile.time_at_angle(angles)
-    dt = np.diff(times) / u
+    base_times = problem.profile.time_at_angle(np.arange(n_base + 1) * (u * problem.step_angle))
+    base_dt = np.diff(base_times)
+    change = np.abs(np.diff(base_dt)) / base_dt[:-1]  # over one base segment, from s to s + 1
+    change = np.append(change, change[-1:] if change.size else 0.0)
+    lengths = segment_lengths(change, int(options.segment_growth),
+                              float(options.segment_tolerance))
+    first_base = np.concatenate([[0], np.cumsum(lengths)])
+    times = base_times[first_base]
+    dt = np.diff(times) / (lengths * u)
     speed = problem.step_angle / dt
+    n_segments = lengths.size
     key = np.floor(speed / options.band_width).astype(np.int64)
     starts = np.concatenate([[0], np.flatnonzero(np.diff(key)) + 1])
     ends = np.concatenate([starts[1:], [n_segments]])
     bands = tuple((int(a), int(b), float(np.mean(speed[a:b])))
                   for a, b in zip(starts, ends, strict=True))
-    return Schedule(n_steps=n_segments * u, segment_dt=dt, segment_speed=speed, bands=bands)
+    return Schedule(n_steps=n_base * u, segment_dt=dt, segment_speed=speed, bands=bands,
+                    segment_start=(first_base * u).astype(np.int64))
 
 
 def forcing_inputs(problem: RunupProblem, spec, step: int, speed: float, acceleration: float):
@@ -296,8 +348,8 @@ def run_runup(problem: RunupProblem, options: RunupOptions, *, method: str = "ke
     """Integrate the run-up; ``method`` "kernel" (compiled modal) or "reference" (NumPy).
 
     ``progress(done_steps, total_steps)`` is called after every band (kernel) or segment
-    (reference).  ``until_step`` stops after that many steps (a whole number of segments;
-    default the whole profile).
+    (reference).  ``until_step`` stops after the last whole segment that ends at or before
+    that step (default the whole profile).
     """
     import time as _time
 
@@ -311,7 +363,7 @@ def run_runup(problem: RunupProblem, options: RunupOptions, *, method: str = "ke
         raise ValueError(f"a run-up starts at step 0 (the profile's start), got a state at "
                          f"step {state.step}")
     total = sched.n_steps if until_step is None else min(int(until_step), sched.n_steps)
-    total -= total % options.segment_steps
+    total = int(sched.segment_start[sched.whole_segments(total)])
     if method == "kernel":
         runner = _run_kernel
     else:
@@ -355,8 +407,8 @@ def _band_inputs(problem, options, sched, first, end, band_speed):
     """What the kernel needs of one band besides the state (no state: run ahead)."""
     bp = band_plan(problem, options, band_speed, float(sched.segment_dt[first]))
     shifts = np.ascontiguousarray(sched.segment_speed[first:end] - band_speed)
-    u = options.segment_steps
-    _, speeds, accs = _state_angles(problem, first * u, (end - first) * u)
+    start = int(sched.segment_start[first])
+    _, speeds, accs = _state_angles(problem, start, int(sched.segment_start[end]) - start)
     hook_values, slots = _hook_table(problem, sched, first, end)
     return (bp, shifts, np.ascontiguousarray(speeds, dtype=float),
             np.ascontiguousarray(np.broadcast_to(accs, speeds.shape), dtype=float),
@@ -366,15 +418,13 @@ def _band_inputs(problem, options, sched, first, end, band_speed):
 def _run_kernel(problem, options, sched, state, total, progress):
     import time as _time
 
-    u = options.segment_steps
     dofs = np.asarray(options.record_dofs, dtype=np.int64)
     spec, _ = forcing_layout(problem)
     n_f = 0 if problem.friction_directions is None else problem.friction_directions.shape[0]
-    ints = np.zeros(L.N_INTS + 1, dtype=np.int64)
+    ints = np.zeros(L.N_INTS, dtype=np.int64)
     ints[L.INT_N_PHASE] = problem.n_phase
     ints[L.INT_CONTACT_ONLY] = int(problem.damping_mode == "contact_only")
     ints[L.INT_RECORD_EVERY] = options.record_every
-    ints[_kernel.INT_SEGMENT_STEPS] = u
     reals = np.zeros(L.N_REALS)
     reals[L.REAL_K_REF] = problem.reference_stiffness
     reals[L.REAL_MAX_DEFLECTION] = _bound(problem, options, state)
@@ -422,8 +472,10 @@ def _run_kernel(problem, options, sched, state, total, progress):
                             forcing_inputs(problem, spec, 0, float(s0), float(a0))])
     # band b + 1 (eigen-decomposition, per-step speeds, tables) is prepared in a thread
     # while the kernel, compiled without the GIL, runs band b
-    bands = [(first, min(end, first + (total - first * u) // u), speed)
-             for first, end, speed in sched.bands if first * u < total]
+    last = sched.whole_segments(total)
+    bands = [(first, min(end, last), speed) for first, end, speed in sched.bands
+             if first < last]
+    lengths = np.diff(sched.segment_start)
     pool = ThreadPoolExecutor(max_workers=1)
     try:
         pending = pool.submit(_band_inputs, problem, options, sched, *bands[0]) if bands else None
@@ -434,28 +486,31 @@ def _run_kernel(problem, options, sched, state, total, progress):
                 pending = pool.submit(_band_inputs, problem, options, sched, *bands[index + 1])
             h0 = float(sched.segment_dt[first])
             zeta, rigid = to_band(bp, q, v, sigma, h0, float(shifts[0]))
-            count = (end - first) * u
+            count = int(sched.segment_start[end] - sched.segment_start[first])
             model = _kernel.RunupModel(
                 ints=ints, reals=reals, phase_tables=phase_tables,
                 forcing_spec=spec, forcing_index=f_index, forcing_table=f_table,
                 forcing_ratio=f_ratio, speed=speeds, acceleration=accs,
                 segment_dt=np.ascontiguousarray(sched.segment_dt[first:end]),
+                segment_length=np.ascontiguousarray(lengths[first:end]),
                 segment_shift=shifts,
                 segment_hook=hook_values, hook_slots=slots, hook_params=hook_params,
                 hook_tables=hook_tables, **bp.model_arrays)
             kstate = _kernel.RunupState(zeta=zeta, rigid=rigid, scalars=scalars, sigma=sigma,
                                         counters=counters, hook_state=hook_state, work=scratch)
             work = segment_coefficients(bp, h0, float(shifts[0]), dofs.size)
-            status[L.STATUS_N_RECORDED] = 0
+            # the kernel writes from column n_recorded on (the whole array: one contiguous
+            # layout, one compiled signature)
+            status[L.STATUS_N_RECORDED] = n_recorded
             clock = _time.perf_counter()
-            kernel(model, kstate, work, records[:, n_recorded:], status, status_value, count)
+            kernel(model, kstate, work, records, status, status_value, count)
             kernel_seconds += _time.perf_counter() - clock
             if status[L.STATUS_CODE] != L.CODE_OK:
                 raise SimulationError(
                     f"run-up kernel stopped at step {status[L.STATUS_STEP]} (code "
                     f"{status[L.STATUS_CODE]}, deflection {status_value[0]:.6g} m, force "
                     f"{status_value[1]:.6g} N) in the band at {band_speed:.6g} rad/s")
-            got = int(status[L.STATUS_N_RECORDED])
+            got = int(status[L.STATUS_N_RECORDED]) - n_recorded
             every = options.record_every
             rec_steps.extend(range((n // every + 1) * every, n + count + 1, every)[:got])
             n_recorded += got

@@ -37,7 +37,6 @@ from gearrotor.kernels.layout import REGIME_SEPARATED
 
 def run_reference(problem, options, sched, state, total, progress):
     """Dense trapezoidal rule in NumPy: the same discrete equations as the kernel."""
-    u = options.segment_steps
     dofs = list(options.record_dofs)
     spec, vectors = forcing_layout(problem)
     M, K = problem.mass, problem.stiffness
@@ -113,6 +112,7 @@ def run_reference(problem, options, sched, state, total, progress):
             explicit = eye + 0.5 * h * a_seg
             s_w = lu_solve(lu, 0.5 * h * load(w))
             s_g = [lu_solve(lu, 0.5 * h * load(g[k])) for k in range(n_f)]
+            u = int(sched.segment_start[s + 1] - sched.segment_start[s])
             _, speeds, accs = _state_angles(problem, n, u)
             for local in range(u):
                 n1 = n + 1

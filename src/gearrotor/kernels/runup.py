@@ -42,7 +42,6 @@ from gearrotor.kernels.layout import (
     CODE_OK,
     INT_N_PHASE,
     INT_RECORD_EVERY,
-    N_INTS,
     REAL_ALPHA_W,
     REAL_ALPHAV_W,
     REAL_DT,
@@ -62,7 +61,6 @@ from gearrotor.kernels.layout import (
 )
 from gearrotor.kernels.tribology import coupling_tribology
 
-INT_SEGMENT_STEPS = N_INTS  #: ints[N_INTS]: steps per segment U (the run-up's extra option)
 # forcing kinds of a real forcing input (RunupModel.forcing_spec[:, 1])
 FORCING_UNBALANCE_RE = 0  #: Re U_r: theta'^2 cos theta + theta'' sin theta
 FORCING_UNBALANCE_IM = 1  #: Im U_r: -theta'^2 sin theta + theta'' cos theta
@@ -102,6 +100,7 @@ class RunupModel(NamedTuple):
     speed: np.ndarray  #: float64[n_steps + 1]: Omega_1 at the band's steps [rad/s]
     acceleration: np.ndarray  #: float64[n_steps + 1]: Omega_1' [rad/s^2]
     segment_dt: np.ndarray  #: float64[n_segments]: h_s
+    segment_length: np.ndarray  #: int64[n_segments]: steps of segment s
     segment_shift: np.ndarray  #: float64[n_segments]: Omega_s - Omega_b [rad/s]
     segment_hook: np.ndarray  #: float64[n_segments, n_slots]: hook parameters of segment s
     hook_slots: np.ndarray  #: int64[n_slots]: where they go in hook_params
@@ -384,7 +383,7 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     nominal_backlash = reals[REAL_NOMINAL_BACKLASH]
     n_phase = ints[INT_N_PHASE]
     every = ints[INT_RECORD_EVERY]
-    segment_steps = ints[INT_SEGMENT_STEPS]
+    segment_length = model.segment_length
     n_rigid = rigid_out.shape[0]
     n_friction = hook_tables.shape[0]
     n_in = sigma.shape[0]
@@ -396,98 +395,102 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     capacity = records.shape[1]
     friction_chi = chi[:2, 1:1 + n_friction]  # a view: follows the segment updates
     n0 = counters[0]
+    j1 = n0 % n_phase  # mesh phase and the next record step, advanced without a division
+    next_record = (n0 // every + 1) * every
     code = CODE_OK
     h = 0.0
-    step = 0
-    while step < n_steps and code == CODE_OK:
-        local = counters[0] - n0
-        if local % segment_steps == 0:
-            s = local // segment_steps
-            h_new = segment_dt[s]
-            if s > 0:  # zeta carries B: move it to the new segment's B
-                _input_sum(psi, sigma, inputs)
-                _shift_zeta(zeta, gain, inputs, 1.0)
-            segment_coefficients(h_new, segment_shift[s], eigenvalues, slope, psi, outputs,
-                                 rigid_gain, rigid_out, record_rigid, amplification, gain,
-                                 gains, chi)
-            if s > 0:
-                _shift_zeta(zeta, gain, inputs, -1.0)
-            h = h_new
-            reals[REAL_DT] = h
-            reals[REAL_ALPHA_W] = chi[0, 0]
-            reals[REAL_ALPHAV_W] = chi[1, 0]
-            for k in range(hook_slots.shape[0]):
-                hook_params[hook_slots[k]] = segment_hook[s, k]
-        step += 1
-        n1 = counters[0] + 1
-        j1 = n1 % n_phase
-        hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
-             nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
-        if n_in == 8:
-            dsum, vsum = _sweep8(amplification, gains, zeta, sigma, outputs)
-        else:
-            dsum, vsum = _sweep_inputs(amplification, gains, zeta, sigma, outputs)
-        counters[0] = n1
-        for r in range(f_index.shape[0]):
-            m_r = counters[1 + r] + 1
-            counters[1 + r] = 0 if m_r == f_index[r, 1] else m_r
-        _forcing_inputs(sigma, first_forcing, spec, f_index, f_table, f_ratio, counters,
-                        speed[local + 1], accel[local + 1])
-        dstar = mean[0] + dsum
-        vstar = vsum
-        for f in range(first_forcing, n_in):
-            dstar += chi[0, f] * sigma[f]
-            vstar += chi[1, f] * sigma[f]
-        for r in range(n_rigid):
-            ext = rigid_mean[r]
+    local = 0  # steps done in this call (the index of the per-step speed tables)
+    s = 0
+    while local < n_steps and code == CODE_OK:
+        if s > 0:  # zeta carries B: move it to the new segment's B
+            _input_sum(psi, sigma, inputs)
+            _shift_zeta(zeta, gain, inputs, 1.0)
+        h = segment_dt[s]
+        segment_coefficients(h, segment_shift[s], eigenvalues, slope, psi, outputs,
+                             rigid_gain, rigid_out, record_rigid, amplification, gain,
+                             gains, chi)
+        if s > 0:
+            _shift_zeta(zeta, gain, inputs, -1.0)
+        reals[REAL_DT] = h
+        reals[REAL_ALPHA_W] = chi[0, 0]
+        reals[REAL_ALPHAV_W] = chi[1, 0]
+        for k in range(hook_slots.shape[0]):
+            hook_params[hook_slots[k]] = segment_hook[s, k]
+        s += 1
+        segment_end = min(local + segment_length[s - 1], n_steps)
+        while local < segment_end and code == CODE_OK:
+            local += 1
+            n1 = counters[0] + 1
+            j1 = 0 if j1 + 1 == n_phase else j1 + 1
+            hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
+                 nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
+            if n_in == 8:
+                dsum, vsum = _sweep8(amplification, gains, zeta, sigma, outputs)
+            else:
+                dsum, vsum = _sweep_inputs(amplification, gains, zeta, sigma, outputs)
+            counters[0] = n1
+            for r in range(f_index.shape[0]):
+                m_r = counters[1 + r] + 1
+                counters[1 + r] = 0 if m_r == f_index[r, 1] else m_r
+            _forcing_inputs(sigma, first_forcing, spec, f_index, f_table, f_ratio, counters,
+                            speed[local], accel[local])
+            dstar = mean[0] + dsum
+            vstar = vsum
             for f in range(first_forcing, n_in):
-                ext += rigid_gain[r, f] * sigma[f]
-            total = rigid[2, r] + ext
-            rho = rigid[0, r] + h * rigid[1, r] + 0.25 * h * h * total
-            rate = rigid[1, r] + 0.5 * h * total
-            rigid[0, r] = rho
-            rigid[1, r] = rate
-            rigid[2, r] = ext
-            dstar += rigid_out[r] * rho
-            vstar += rigid_out[r] * rate
-        previous = int(sc[STATE_REGIME])
-        d, r_, p, regime, flags, code = solve_lagged(
-            dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
-        if code == CODE_OK and not (np.isfinite(d) and np.isfinite(p) and np.isfinite(r_)):
-            code = CODE_NONFINITE
-        if code == CODE_OK and abs(d) > bound:
-            code = CODE_DEFLECTION_BOUND
-        if code != CODE_OK:
-            status[STATUS_STEP] = n1
-            status_value[0] = d if code != CODE_NO_SOLUTION else dstar
-            status_value[1] = p
-        else:
-            sc[STATE_TOOTH_FORCE] = p
-            sc[STATE_DEFLECTION] = d
-            sc[STATE_DEFLECTION_RATE] = r_
-            sc[STATE_REGIME] = regime
-            for k in range(n_coupling):
-                sc[STATE_COUPLING + k] = cpl_new[k]
-            for i in range(n_hook):
-                hook_state[i] = hook_new[i]
-            sigma[0] = -(p - k_ref * d)
-            for k in range(n_friction):
-                sigma[1 + k] = -cpl_new[3 + k] * p
+                dstar += chi[0, f] * sigma[f]
+                vstar += chi[1, f] * sigma[f]
             for r in range(n_rigid):
-                acc = 0.0
-                for m in range(first_forcing):
-                    acc += rigid_gain[r, m] * sigma[m]
-                rigid[0, r] += 0.25 * h * h * acc
-                rigid[1, r] += 0.5 * h * acc
-                rigid[2, r] += acc
-            if regime == REGIME_SEPARATED:
-                status[STATUS_SEPARATED] += 1
-            if n1 % every == 0:
-                column = status[STATUS_N_RECORDED]
-                if column < capacity:
-                    _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean,
-                            record_rigid)
-                    status[STATUS_N_RECORDED] = column + 1
+                ext = rigid_mean[r]
+                for f in range(first_forcing, n_in):
+                    ext += rigid_gain[r, f] * sigma[f]
+                total = rigid[2, r] + ext
+                rho = rigid[0, r] + h * rigid[1, r] + 0.25 * h * h * total
+                rate = rigid[1, r] + 0.5 * h * total
+                rigid[0, r] = rho
+                rigid[1, r] = rate
+                rigid[2, r] = ext
+                dstar += rigid_out[r] * rho
+                vstar += rigid_out[r] * rate
+            previous = int(sc[STATE_REGIME])
+            d, r_, p, regime, flags, code = solve_lagged(
+                dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
+            if code == CODE_OK and not (np.isfinite(d) and np.isfinite(p)
+                                        and np.isfinite(r_)):
+                code = CODE_NONFINITE
+            if code == CODE_OK and abs(d) > bound:
+                code = CODE_DEFLECTION_BOUND
+            if code != CODE_OK:
+                status[STATUS_STEP] = n1
+                status_value[0] = d if code != CODE_NO_SOLUTION else dstar
+                status_value[1] = p
+            else:
+                sc[STATE_TOOTH_FORCE] = p
+                sc[STATE_DEFLECTION] = d
+                sc[STATE_DEFLECTION_RATE] = r_
+                sc[STATE_REGIME] = regime
+                for k in range(n_coupling):
+                    sc[STATE_COUPLING + k] = cpl_new[k]
+                for i in range(n_hook):
+                    hook_state[i] = hook_new[i]
+                sigma[0] = -(p - k_ref * d)
+                for k in range(n_friction):
+                    sigma[1 + k] = -cpl_new[3 + k] * p
+                for r in range(n_rigid):
+                    acc = 0.0
+                    for m in range(first_forcing):
+                        acc += rigid_gain[r, m] * sigma[m]
+                    rigid[0, r] += 0.25 * h * h * acc
+                    rigid[1, r] += 0.5 * h * acc
+                    rigid[2, r] += acc
+                if regime == REGIME_SEPARATED:
+                    status[STATUS_SEPARATED] += 1
+                if n1 == next_record:
+                    next_record += every
+                    column = status[STATUS_N_RECORDED]
+                    if column < capacity:
+                        _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean,
+                                record_rigid)
+                        status[STATUS_N_RECORDED] = column + 1
     status[STATUS_CODE] = code
     if code == CODE_OK:
         status[STATUS_STEP] = counters[0]
