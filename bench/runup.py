@@ -10,15 +10,17 @@ over the whole wall time (also building the problem: mesh tables, speed scales) 
 the kernel calls only (the kernel compiled or loaded before), and their ratios.
 
 Part 2 (convergence of the update intervals): a ramp through the first critical speed
-(14 500 -> 16 200 rpm at 500 rpm/s, full mesh model) with segment lengths U, band widths
+(14 500 -> 16 200 rpm at 500 rpm/s, full mesh model) with fixed segments of U steps, band widths
 and the eigenvalue update in the band (held, "none", or first order); the 1x peak of node 1
 (amplitude, speed) and the maximum tooth force relative to the finest setting (U = 8,
 25 rpm bands, held).
 
-Part 3 (the segment length U at the default bands): U = 8 ... 1024 on three ramps at
-500 rpm/s, through the first critical speed, through the main mesh resonance and from the
-start speed (where the step length changes most within a segment); the 1x peak of node 1,
-the maximum tooth force and the peak of the mesh order of the tooth force relative to U = 8.
+Part 3 (the segment length at the default bands): fixed segments of U = 8 ... 1024 steps and
+the default (U = 64 growing to 16 U where the step length changes by <= 4e-3 over a
+segment) on four ramps: at 500 rpm/s through the first critical speed, through the main
+mesh resonance and from the start speed (where the step length changes most within a
+segment), and from the start speed at 5000 rpm/s; the 1x peak of node 1, the maximum tooth
+force and the peak of the mesh order of the tooth force relative to U = 8.
 
     python bench/runup.py [--repeats 3] [--skip-full] [--skip-convergence] [--settings 10]
                           [--skip-segments]
@@ -30,6 +32,7 @@ import argparse
 import math
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -45,17 +48,23 @@ from gearrotor.tribology.friction import XuExtrapolationWarning
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "caes_expander.toml"
 RPM = math.pi / 30.0
+STATIONARY_STEPS = 2_000_000
 SEGMENTS = (8, 64, 128, 256, 512, 1024)  #: U of part 3 (the first is the reference)
 
 
 def stationary_rate(cfg, system, repeats):
+    """[(steps/s over the wall time, steps/s over the process CPU time)] of each run."""
     gp = gear_rotor_problem(cfg, system, speed=5000 * RPM)
     prepared = prepare(gp.problem)
     start = static_equilibrium(gp.problem)
     integrate(prepared, initial_state=start, n_steps=10)
-    return [integrate(prepared, initial_state=start, n_steps=2_000_000,
-                      record=Recording(dofs=(0,), every=1000)).steps_per_second
-            for _ in range(repeats)]
+    rates = []
+    for _ in range(repeats):
+        cpu = time.process_time()
+        run = integrate(prepared, initial_state=start, n_steps=STATIONARY_STEPS,
+                        record=Recording(dofs=(0,), every=1000))
+        rates.append((run.steps_per_second, STATIONARY_STEPS / (time.process_time() - cpu)))
+    return rates
 
 
 def full_runup(cfg, system, *, start=1000.0, end=20000.0):
@@ -73,9 +82,7 @@ def peak_of(cfg, system, profile, options):
     """(1x peak of node 1 [m], its speed [rpm], max P [N], mesh-order peak of P [N], result)."""
     setup = runup_problem(cfg, system, profile)
     dofs = node_dofs(system, [1])
-    options = RunupOptions(segment_steps=options.segment_steps, band_width=options.band_width,
-                           record_every=options.record_every, record_dofs=tuple(dofs.values()),
-                           gyroscopic_update=options.gyroscopic_update)
+    options = replace(options, record_dofs=tuple(dofs.values()))
     result = run_runup(setup.problem, options)
     tracks = order_tracks(history_dataset(setup, options, result, dofs))
     curve = tracks["lateral_node1"].sel(order="rotor1_1x").values
@@ -85,22 +92,24 @@ def peak_of(cfg, system, profile, options):
             float(np.max(result.tooth_force)), float(np.nanmax(mesh)), result)
 
 
-def segment_study(cfg, system, name, start, end):
-    """Part 3: the segment length U at the default bands, relative to U = 8."""
-    profile = linear_ramp(start=start * RPM, end=end * RPM, rate=500 * RPM)
+def segment_study(cfg, system, name, start, end, rate=500.0):
+    """Part 3: fixed segments of U steps and the default (U = 64 growing to 16 U where the
+    step length changes by <= 4e-3), at the default bands, relative to U = 8."""
+    profile = linear_ramp(start=start * RPM, end=end * RPM, rate=rate * RPM)
     rows = []
-    for u in SEGMENTS:
+    settings = [(f"{u}", RunupOptions(segment_steps=u, segment_growth=1)) for u in SEGMENTS]
+    settings.append(("default", RunupOptions()))
+    for label, options in settings:
         t0 = time.perf_counter()
-        amp, speed, p_max, mesh, result = peak_of(cfg, system, profile,
-                                                  RunupOptions(segment_steps=u))
-        rows.append((u, amp, speed, p_max, mesh, time.perf_counter() - t0))
+        amp, speed, p_max, mesh, result = peak_of(cfg, system, profile, options)
+        rows.append((label, amp, speed, p_max, mesh, time.perf_counter() - t0))
     ref = rows[0]
-    print(f"segments, {name}: {start:.0f} -> {end:.0f} rpm at 500 rpm/s, default bands, "
+    print(f"segments, {name}: {start:.0f} -> {end:.0f} rpm at {rate:.0f} rpm/s, default bands, "
           "node 1 rotor-1 1x peak, max P and the mesh-order peak of P, relative to U = 8:")
     print("  U [steps]  peak [um]   rel.       at [rpm]  d speed  max P rel.  mesh P rel.  "
           "wall [s]")
-    for u, amp, speed, p_max, mesh, wall in rows:
-        print(f"  {u:9d}  {amp * 1e6:9.4f}  {amp / ref[1] - 1:+.2e}  {speed:8.1f}  "
+    for label, amp, speed, p_max, mesh, wall in rows:
+        print(f"  {label:>9s}  {amp * 1e6:9.4f}  {amp / ref[1] - 1:+.2e}  {speed:8.1f}  "
               f"{speed - ref[2]:+7.2f}  {p_max / ref[3] - 1:+.2e}   {mesh / ref[4] - 1:+.2e}  "
               f"{wall:8.1f}")
 
@@ -120,16 +129,19 @@ def main():
     if not args.skip_full:
         full_runup(cfg, system, start=5000.0, end=5010.0)  # load or compile the kernel
         rates = stationary_rate(cfg, system, args.repeats)
-        best = max(rates)
+        best = max(r[0] for r in rates)
         t0 = time.perf_counter()
+        cpu = time.process_time()
         result, build = full_runup(cfg, system)
         wall = time.perf_counter() - t0
-        after = max(stationary_rate(cfg, system, 1))
+        cpu = time.process_time() - cpu
+        after_rates = stationary_rate(cfg, system, 1)
+        after = after_rates[0][0]
         total = result.n_steps / wall
         engine = result.steps_per_second
         kernel = result.n_steps / result.kernel_seconds
         print(f"stationary modal kernel, full mesh model, 5000 rpm: best {best:.3e} steps/s "
-              f"(runs {', '.join(f'{r:.3e}' for r in rates)}; after the run-up {after:.3e})")
+              f"(runs {', '.join(f'{r[0]:.3e}' for r in rates)}; after the run-up {after:.3e})")
         print(f"run-up 1000 -> 20000 rpm at 500 rpm/s: {result.n_steps} steps, "
               f"{result.n_bands} bands, wall {wall:.1f} s (problem build {build:.1f} s, "
               f"run_runup {result.seconds:.1f} s), kernel {result.kernel_seconds:.1f} s")
@@ -142,6 +154,13 @@ def main():
               f" ({kernel / after:.2f} x after)")
         print(f"  bands (eigen-decompositions, packing, state conversions): "
               f"{result.seconds - result.kernel_seconds:.1f} s")
+        # the machine is shared: CPU time of the process (both threads) per step, which a
+        # varying load changes less than the wall time
+        cpu_best = max(r[1] for r in rates + after_rates)
+        cpu_rate = result.n_steps / cpu
+        print(f"  steps/s over the process CPU time {cpu_rate:.3e} = {cpu_rate / cpu_best:.2f} x "
+              f"the stationary best over CPU time ({cpu_best:.3e}; runs "
+              f"{', '.join(f'{r[1]:.3e}' for r in rates + after_rates)})")
     if not args.skip_convergence:
         profile = linear_ramp(start=14500 * RPM, end=16200 * RPM, rate=500 * RPM)
         # (U, band width [rpm], update); the first row is the finest, the reference
@@ -152,7 +171,7 @@ def main():
                     (64, 2000.0, "first_order")]
         rows = []
         for u, band, update in settings[:args.settings]:
-            options = RunupOptions(segment_steps=u, band_width=band * RPM,
+            options = RunupOptions(segment_steps=u, segment_growth=1, band_width=band * RPM,
                                    gyroscopic_update=update)
             t0 = time.perf_counter()
             amp, speed, p_max, _, result = peak_of(cfg, system, profile, options)
@@ -171,6 +190,7 @@ def main():
         segment_study(cfg, system, "first critical speed", 14500.0, 16200.0)
         segment_study(cfg, system, "mesh resonance", 5000.0, 6500.0)
         segment_study(cfg, system, "start", 1000.0, 2500.0)
+        segment_study(cfg, system, "start, fast", 1000.0, 4000.0, rate=5000.0)
 
 
 if __name__ == "__main__":

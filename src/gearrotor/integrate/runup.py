@@ -268,7 +268,8 @@ def schedule(problem: RunupProblem, options: RunupOptions) -> Schedule:
     key = np.floor(speed / options.band_width).astype(np.int64)
     starts = np.concatenate([[0], np.flatnonzero(np.diff(key)) + 1])
     ends = np.concatenate([starts[1:], [n_segments]])
-    bands = tuple((int(a), int(b), float(np.mean(speed[a:b])))
+    # the band speed: the mean segment speed over the band's steps
+    bands = tuple((int(a), int(b), float(np.average(speed[a:b], weights=lengths[a:b])))
                   for a, b in zip(starts, ends, strict=True))
     return Schedule(n_steps=n_base * u, segment_dt=dt, segment_speed=speed, bands=bands,
                     segment_start=(first_base * u).astype(np.int64))

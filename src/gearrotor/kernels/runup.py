@@ -33,12 +33,9 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from gearrotor.kernels.common import solve_lagged
+from gearrotor.kernels.common import accept_mesh_state, checked_step, solve_lagged
 from gearrotor.kernels.hooks import coupling_constant_friction, coupling_none
 from gearrotor.kernels.layout import (
-    CODE_DEFLECTION_BOUND,
-    CODE_NO_SOLUTION,
-    CODE_NONFINITE,
     CODE_OK,
     INT_N_PHASE,
     INT_RECORD_EVERY,
@@ -48,15 +45,12 @@ from gearrotor.kernels.layout import (
     REAL_K_REF,
     REAL_MAX_DEFLECTION,
     REAL_NOMINAL_BACKLASH,
-    REGIME_SEPARATED,
-    STATE_COUPLING,
     STATE_DEFLECTION,
     STATE_DEFLECTION_RATE,
     STATE_REGIME,
     STATE_TOOTH_FORCE,
     STATUS_CODE,
     STATUS_N_RECORDED,
-    STATUS_SEPARATED,
     STATUS_STEP,
 )
 from gearrotor.kernels.tribology import coupling_tribology
@@ -367,17 +361,8 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     hook_slots = model.hook_slots
     hook_params = model.hook_params
     hook_tables = model.hook_tables
-    zeta = state.zeta
-    rigid = state.rigid
-    sc = state.scalars
-    sigma = state.sigma
-    counters = state.counters
-    hook_state = state.hook_state
-    amplification = work.amplification
-    gain = work.gain
-    gains = work.gains
-    chi = work.chi
-    inputs = work.inputs
+    zeta, rigid, sc, sigma, counters, hook_state, scratch = state
+    amplification, gain, gains, chi, inputs = work
     k_ref = reals[REAL_K_REF]
     bound = reals[REAL_MAX_DEFLECTION]
     nominal_backlash = reals[REAL_NOMINAL_BACKLASH]
@@ -390,8 +375,8 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     first_forcing = 1 + n_friction
     n_coupling = 3 + n_friction
     n_hook = hook_state.shape[0]
-    cpl_new = state.work[0, :n_coupling]
-    hook_new = state.work[1, :n_hook]
+    cpl_new = scratch[0, :n_coupling]
+    hook_new = scratch[1, :n_hook]
     capacity = records.shape[1]
     friction_chi = chi[:2, 1:1 + n_friction]  # a view: follows the segment updates
     n0 = counters[0]
@@ -454,24 +439,10 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
             previous = int(sc[STATE_REGIME])
             d, r_, p, regime, flags, code = solve_lagged(
                 dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
-            if code == CODE_OK and not (np.isfinite(d) and np.isfinite(p)
-                                        and np.isfinite(r_)):
-                code = CODE_NONFINITE
-            if code == CODE_OK and abs(d) > bound:
-                code = CODE_DEFLECTION_BOUND
-            if code != CODE_OK:
-                status[STATUS_STEP] = n1
-                status_value[0] = d if code != CODE_NO_SOLUTION else dstar
-                status_value[1] = p
-            else:
-                sc[STATE_TOOTH_FORCE] = p
-                sc[STATE_DEFLECTION] = d
-                sc[STATE_DEFLECTION_RATE] = r_
-                sc[STATE_REGIME] = regime
-                for k in range(n_coupling):
-                    sc[STATE_COUPLING + k] = cpl_new[k]
-                for i in range(n_hook):
-                    hook_state[i] = hook_new[i]
+            code = checked_step(code, d, r_, p, dstar, n1, bound, 1, status, status_value)
+            if code == CODE_OK:
+                accept_mesh_state(sc, p, d, r_, regime, flags, cpl_new, hook_state, hook_new,
+                                  status)
                 sigma[0] = -(p - k_ref * d)
                 for k in range(n_friction):
                     sigma[1 + k] = -cpl_new[3 + k] * p
@@ -482,8 +453,6 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
                     rigid[0, r] += 0.25 * h * h * acc
                     rigid[1, r] += 0.5 * h * acc
                     rigid[2, r] += acc
-                if regime == REGIME_SEPARATED:
-                    status[STATUS_SEPARATED] += 1
                 if n1 == next_record:
                     next_record += every
                     column = status[STATUS_N_RECORDED]
