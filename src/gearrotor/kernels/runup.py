@@ -1,7 +1,8 @@
 """Compiled run-up kernel: trapezoidal Newmark at constant pinion angle per step.
 
 The speed of rotor 1 follows a prescribed profile, so the time step h_n = t(phi_{n+1}) -
-t(phi_n) shrinks as the speed rises.  The run is split into *segments* of U steps with one
+t(phi_n) shrinks as the speed rises.  The run is split into *segments* (of
+``RunupModel.segment_length`` steps, U 2^k, see ``integrate.runup.schedule``) with one
 step length h_s (the mean over the segment, so the segment ends exactly at its time) and
 *bands* of segments with one eigenbasis, that of (M, C + Omega_b G, K).  Inside a band
 the elastic part is, per mode of the band's first-order matrix,
@@ -165,10 +166,10 @@ def segment_coefficients(h, shift, eigenvalues, slope, psi, outputs, rigid_gain,
         A = (1 + h lambda / 2) / den,  B = (h / 2) / den,  1 / den = (d_r - i d_i) / |den|^2,
         G_m = (A + 1) B psi_m,  chi_{o,m} = sum_i Re(out_{o,i} B_i psi_{m,i}).
 
-    Written in real arithmetic, one pass over the modes per quantity, so that every pass
-    vectorises (complex division and an inner loop over the outputs do not): measured
-    ~19.5 us -> see docs/performance.md ("Run-up") on the example (139 modes, 8 inputs,
-    4 recorded DOFs), called once per segment.
+    Written in real arithmetic, one pass over the modes per quantity, so that the passes
+    over the inputs vectorise (complex arithmetic with numba's complex division and an inner
+    loop over the outputs did not; ``bench/runup_parts.py`` times it).  Called once per
+    segment.
     """
     n_modes = eigenvalues.shape[1]
     n_in = rigid_gain.shape[1]
@@ -311,8 +312,7 @@ def _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean, record_
     """Write the channels of the current state into records[:, column].
 
     Not inlined, so that its sums over the modes are reassociated and vectorise (the step
-    loop keeps the plain order of operations): measured 552 -> see docs/performance.md
-    ("Run-up") per record of 4 DOFs of the example, every ``record_every`` steps.
+    loop keeps the plain order of operations; ``bench/runup_parts.py`` times it).
     """
     records[REC_DEFLECTION, column] = sc[STATE_DEFLECTION]
     records[REC_RATE, column] = sc[STATE_DEFLECTION_RATE]
