@@ -164,7 +164,8 @@ def history_dataset(setup: RunupSetup, options: RunupOptions, result: RunupResul
     ds.attrs.update(
         profile=setup.problem.profile.name, steps_per_mesh_period=gp.steps_per_mesh_period,
         teeth_pinion=z1, teeth_wheel=z2, record_every=options.record_every,
-        segment_steps=options.segment_steps, band_width_rad_s=options.band_width,
+        segment_steps=options.segment_steps, segment_growth=options.segment_growth,
+        segment_tolerance=options.segment_tolerance, band_width_rad_s=options.band_width,
         gyroscopic_update=options.gyroscopic_update,
         torque_N_m=gp.torque, viscosity_Pa_s=gp.viscosity, steps=result.n_steps,
         bands=result.n_bands, seconds=result.seconds, kernel_seconds=result.kernel_seconds,

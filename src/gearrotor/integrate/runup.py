@@ -12,14 +12,14 @@ every rotor's angle are exact integers of the step, and the time step shrinks as
 rises.  What is held constant, and for how long (docs/numerics.md, "Run-up"):
 
 - over a *segment* of U 2^k steps (U = ``segment_steps``; k > 0 where the step length
-  changes by less than ``segment_tolerance`` over the longer segment, up to
+  changes by at most ``segment_tolerance`` over the longer segment, up to
   ``segment_growth`` U steps) the step length h_s, the mean of the exact h_n over the
   segment (the segment starts and ends at its exact times), and the speed-dependent hook
   parameters (film, friction and flash-temperature scales at the segment's mean speed
   Delta phi / h_s);
 - over a *band* of segments (consecutive segments whose speed lies in one interval of
   ``band_width``) the eigenvectors of (M, C + Omega_b G, K), Omega_b the band's mean segment
-  speed; the eigenvalues follow each segment's speed to first order
+  speed weighted by the segments' steps; the eigenvalues follow each segment's speed to first order
   (``integrate.runup_bands``; ``gyroscopic_update="none"`` holds them at Omega_b).
 
 The forcing is exact at every step (speed and acceleration of the profile at the step's
