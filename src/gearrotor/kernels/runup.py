@@ -1,7 +1,8 @@
 """Compiled run-up kernel: trapezoidal Newmark at constant pinion angle per step.
 
 The speed of rotor 1 follows a prescribed profile, so the time step h_n = t(phi_{n+1}) -
-t(phi_n) shrinks as the speed rises.  The run is split into *segments* of U steps with one
+t(phi_n) shrinks as the speed rises.  The run is split into *segments* (of
+``RunupModel.segment_length`` steps, U 2^k, see ``integrate.runup.schedule``) with one
 step length h_s (the mean over the segment, so the segment ends exactly at its time) and
 *bands* of segments with one eigenbasis, that of (M, C + Omega_b G, K).  Inside a band
 the elastic part is, per mode of the band's first-order matrix,
@@ -33,36 +34,28 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from gearrotor.kernels.common import solve_lagged
+from gearrotor.kernels.common import accept_mesh_state, checked_step, solve_lagged
 from gearrotor.kernels.hooks import coupling_constant_friction, coupling_none
 from gearrotor.kernels.layout import (
-    CODE_DEFLECTION_BOUND,
-    CODE_NO_SOLUTION,
-    CODE_NONFINITE,
     CODE_OK,
     INT_N_PHASE,
     INT_RECORD_EVERY,
-    N_INTS,
     REAL_ALPHA_W,
     REAL_ALPHAV_W,
     REAL_DT,
     REAL_K_REF,
     REAL_MAX_DEFLECTION,
     REAL_NOMINAL_BACKLASH,
-    REGIME_SEPARATED,
-    STATE_COUPLING,
     STATE_DEFLECTION,
     STATE_DEFLECTION_RATE,
     STATE_REGIME,
     STATE_TOOTH_FORCE,
     STATUS_CODE,
     STATUS_N_RECORDED,
-    STATUS_SEPARATED,
     STATUS_STEP,
 )
 from gearrotor.kernels.tribology import coupling_tribology
 
-INT_SEGMENT_STEPS = N_INTS  #: ints[N_INTS]: steps per segment U (the run-up's extra option)
 # forcing kinds of a real forcing input (RunupModel.forcing_spec[:, 1])
 FORCING_UNBALANCE_RE = 0  #: Re U_r: theta'^2 cos theta + theta'' sin theta
 FORCING_UNBALANCE_IM = 1  #: Im U_r: -theta'^2 sin theta + theta'' cos theta
@@ -102,6 +95,7 @@ class RunupModel(NamedTuple):
     speed: np.ndarray  #: float64[n_steps + 1]: Omega_1 at the band's steps [rad/s]
     acceleration: np.ndarray  #: float64[n_steps + 1]: Omega_1' [rad/s^2]
     segment_dt: np.ndarray  #: float64[n_segments]: h_s
+    segment_length: np.ndarray  #: int64[n_segments]: steps of segment s
     segment_shift: np.ndarray  #: float64[n_segments]: Omega_s - Omega_b [rad/s]
     segment_hook: np.ndarray  #: float64[n_segments, n_slots]: hook parameters of segment s
     hook_slots: np.ndarray  #: int64[n_slots]: where they go in hook_params
@@ -160,40 +154,76 @@ def _forcing_inputs(sigma, first, spec, index, table, ratio, counters, speed, ac
                                          table[1, at])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def segment_coefficients(h, shift, eigenvalues, slope, psi, outputs, rigid_gain, rigid_out,
                          record_rigid, amplification, gain, gains, chi):
     """A_i, B_i, G_m and the instantaneous gains chi for step length h (in place).
 
     The eigenvalues of the segment are lambda_i + shift * slope_i (the first-order update in
-    the speed, shift = Omega_s - Omega_b; a zero slope keeps the band's eigenvalues).
+    the speed, shift = Omega_s - Omega_b; a zero slope keeps the band's eigenvalues).  With
+    lambda = x + i y and den = 1 - h lambda / 2 = d_r + i d_i:
+
+        A = (1 + h lambda / 2) / den,  B = (h / 2) / den,  1 / den = (d_r - i d_i) / |den|^2,
+        G_m = (A + 1) B psi_m,  chi_{o,m} = sum_i Re(out_{o,i} B_i psi_{m,i}).
+
+    Written in real arithmetic, one pass over the modes per quantity, so that the passes
+    over the inputs vectorise (complex arithmetic with numba's complex division and an inner
+    loop over the outputs did not; ``bench/runup_parts.py`` times it).  Called once per
+    segment.
     """
     n_modes = eigenvalues.shape[1]
     n_in = rigid_gain.shape[1]
     n_dof = chi.shape[0] - 2
-    for m in range(chi.shape[0]):
-        for k in range(n_in):
-            chi[m, k] = 0.0
+    half = 0.5 * h
     for i in range(n_modes):
-        lam = ((eigenvalues[0, i] + shift * slope[0, i])
-               + 1j * (eigenvalues[1, i] + shift * slope[1, i]))
-        den = 1.0 - 0.5 * h * lam
-        a = (1.0 + 0.5 * h * lam) / den
-        b = (0.5 * h) / den
-        amplification[0, i], amplification[1, i] = a.real, a.imag
-        gain[0, i], gain[1, i] = b.real, b.imag
-        w = outputs[OUT_W, i] + 1j * outputs[OUT_W + 1, i]
-        wv = outputs[OUT_WV, i] + 1j * outputs[OUT_WV + 1, i]
-        for m in range(n_in):
-            p = psi[2 * m, i] + 1j * psi[2 * m + 1, i]
-            g = (a + 1.0) * b * p
-            gains[2 * m, i], gains[2 * m + 1, i] = g.real, g.imag
-            bp = b * p
-            chi[0, m] += (w * bp).real
-            chi[1, m] += (wv * bp).real
-            for d in range(n_dof):
-                rec = outputs[OUT_DOF + 2 * d, i] + 1j * outputs[OUT_DOF + 2 * d + 1, i]
-                chi[2 + d, m] += (rec * bp).real
+        x = eigenvalues[0, i] + shift * slope[0, i]
+        y = eigenvalues[1, i] + shift * slope[1, i]
+        dr = 1.0 - half * x
+        di = -half * y
+        scale = 1.0 / (dr * dr + di * di)
+        nr = 1.0 + half * x
+        ni = half * y
+        amplification[0, i] = (nr * dr + ni * di) * scale
+        amplification[1, i] = (ni * dr - nr * di) * scale
+        gain[0, i] = half * dr * scale
+        gain[1, i] = -half * di * scale
+    gr = gain[0]
+    gi = gain[1]
+    ar = amplification[0]
+    ai = amplification[1]
+    wr = outputs[OUT_W]
+    wi = outputs[OUT_W + 1]
+    vr = outputs[OUT_WV]
+    vi = outputs[OUT_WV + 1]
+    for m in range(n_in):
+        # B psi_m into the rows of G_m first: the reductions read it, then G_m = (A + 1) B psi_m
+        pr = psi[2 * m]
+        pi = psi[2 * m + 1]
+        qr = gains[2 * m]
+        qi = gains[2 * m + 1]
+        c0 = 0.0
+        c1 = 0.0
+        for i in range(n_modes):
+            bpr = gr[i] * pr[i] - gi[i] * pi[i]
+            bpi = gr[i] * pi[i] + gi[i] * pr[i]
+            qr[i] = bpr
+            qi[i] = bpi
+            c0 += wr[i] * bpr - wi[i] * bpi
+            c1 += vr[i] * bpr - vi[i] * bpi
+        chi[0, m] = c0
+        chi[1, m] = c1
+        for d in range(n_dof):
+            rr = outputs[OUT_DOF + 2 * d]
+            ri = outputs[OUT_DOF + 2 * d + 1]
+            c = 0.0
+            for i in range(n_modes):
+                c += rr[i] * qr[i] - ri[i] * qi[i]
+            chi[2 + d, m] = c
+        for i in range(n_modes):
+            bpr = qr[i]
+            bpi = qi[i]
+            qr[i] = (ar[i] + 1.0) * bpr - ai[i] * bpi
+            qi[i] = (ar[i] + 1.0) * bpi + ai[i] * bpr
     for m in range(n_in):
         for r in range(rigid_out.shape[0]):
             chi[0, m] += 0.25 * h * h * rigid_out[r] * rigid_gain[r, m]
@@ -277,17 +307,26 @@ def _sweep8(amplification, gains, zeta, sigma, outputs):
     return dsum, vsum
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath={"reassoc", "contract"})
 def _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean, record_rigid):
+    """Write the channels of the current state into records[:, column].
+
+    Not inlined, so that its sums over the modes are reassociated and vectorise (the step
+    loop keeps the plain order of operations; ``bench/runup_parts.py`` times it).
+    """
     records[REC_DEFLECTION, column] = sc[STATE_DEFLECTION]
     records[REC_RATE, column] = sc[STATE_DEFLECTION_RATE]
     records[REC_FORCE, column] = sc[STATE_TOOTH_FORCE]
     records[REC_REGIME, column] = sc[STATE_REGIME]
+    zr = zeta[0]
+    zi = zeta[1]
     for d in range(record_rigid.shape[0]):
-        value = mean[1 + d]
-        row = OUT_DOF + 2 * d
-        for i in range(zeta.shape[1]):
-            value += outputs[row, i] * zeta[0, i] - outputs[row + 1, i] * zeta[1, i]
+        rr = outputs[OUT_DOF + 2 * d]
+        ri = outputs[OUT_DOF + 2 * d + 1]
+        value = 0.0
+        for i in range(zr.shape[0]):
+            value += rr[i] * zr[i] - ri[i] * zi[i]
+        value += mean[1 + d]
         for m in range(sigma.shape[0]):
             value += chi[2 + d, m] * sigma[m]
         for r in range(record_rigid.shape[1]):
@@ -322,126 +361,105 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     hook_slots = model.hook_slots
     hook_params = model.hook_params
     hook_tables = model.hook_tables
-    zeta = state.zeta
-    rigid = state.rigid
-    sc = state.scalars
-    sigma = state.sigma
-    counters = state.counters
-    hook_state = state.hook_state
-    amplification = work.amplification
-    gain = work.gain
-    gains = work.gains
-    chi = work.chi
-    inputs = work.inputs
+    zeta, rigid, sc, sigma, counters, hook_state, scratch = state
+    amplification, gain, gains, chi, inputs = work
     k_ref = reals[REAL_K_REF]
     bound = reals[REAL_MAX_DEFLECTION]
     nominal_backlash = reals[REAL_NOMINAL_BACKLASH]
     n_phase = ints[INT_N_PHASE]
     every = ints[INT_RECORD_EVERY]
-    segment_steps = ints[INT_SEGMENT_STEPS]
+    segment_length = model.segment_length
     n_rigid = rigid_out.shape[0]
     n_friction = hook_tables.shape[0]
     n_in = sigma.shape[0]
     first_forcing = 1 + n_friction
     n_coupling = 3 + n_friction
     n_hook = hook_state.shape[0]
-    cpl_new = state.work[0, :n_coupling]
-    hook_new = state.work[1, :n_hook]
+    cpl_new = scratch[0, :n_coupling]
+    hook_new = scratch[1, :n_hook]
     capacity = records.shape[1]
     friction_chi = chi[:2, 1:1 + n_friction]  # a view: follows the segment updates
     n0 = counters[0]
+    j1 = n0 % n_phase  # mesh phase and the next record step, advanced without a division
+    next_record = (n0 // every + 1) * every
     code = CODE_OK
     h = 0.0
-    step = 0
-    while step < n_steps and code == CODE_OK:
-        local = counters[0] - n0
-        if local % segment_steps == 0:
-            s = local // segment_steps
-            h_new = segment_dt[s]
-            if s > 0:  # zeta carries B: move it to the new segment's B
-                _input_sum(psi, sigma, inputs)
-                _shift_zeta(zeta, gain, inputs, 1.0)
-            segment_coefficients(h_new, segment_shift[s], eigenvalues, slope, psi, outputs,
-                                 rigid_gain, rigid_out, record_rigid, amplification, gain,
-                                 gains, chi)
-            if s > 0:
-                _shift_zeta(zeta, gain, inputs, -1.0)
-            h = h_new
-            reals[REAL_DT] = h
-            reals[REAL_ALPHA_W] = chi[0, 0]
-            reals[REAL_ALPHAV_W] = chi[1, 0]
-            for k in range(hook_slots.shape[0]):
-                hook_params[hook_slots[k]] = segment_hook[s, k]
-        step += 1
-        n1 = counters[0] + 1
-        j1 = n1 % n_phase
-        hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
-             nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
-        if n_in == 8:
-            dsum, vsum = _sweep8(amplification, gains, zeta, sigma, outputs)
-        else:
-            dsum, vsum = _sweep_inputs(amplification, gains, zeta, sigma, outputs)
-        counters[0] = n1
-        for r in range(f_index.shape[0]):
-            m_r = counters[1 + r] + 1
-            counters[1 + r] = 0 if m_r == f_index[r, 1] else m_r
-        _forcing_inputs(sigma, first_forcing, spec, f_index, f_table, f_ratio, counters,
-                        speed[local + 1], accel[local + 1])
-        dstar = mean[0] + dsum
-        vstar = vsum
-        for f in range(first_forcing, n_in):
-            dstar += chi[0, f] * sigma[f]
-            vstar += chi[1, f] * sigma[f]
-        for r in range(n_rigid):
-            ext = rigid_mean[r]
+    local = 0  # steps done in this call (the index of the per-step speed tables)
+    s = 0
+    while local < n_steps and code == CODE_OK:
+        if s > 0:  # zeta carries B: move it to the new segment's B
+            _input_sum(psi, sigma, inputs)
+            _shift_zeta(zeta, gain, inputs, 1.0)
+        h = segment_dt[s]
+        segment_coefficients(h, segment_shift[s], eigenvalues, slope, psi, outputs,
+                             rigid_gain, rigid_out, record_rigid, amplification, gain,
+                             gains, chi)
+        if s > 0:
+            _shift_zeta(zeta, gain, inputs, -1.0)
+        reals[REAL_DT] = h
+        reals[REAL_ALPHA_W] = chi[0, 0]
+        reals[REAL_ALPHAV_W] = chi[1, 0]
+        for k in range(hook_slots.shape[0]):
+            hook_params[hook_slots[k]] = segment_hook[s, k]
+        s += 1
+        segment_end = min(local + segment_length[s - 1], n_steps)
+        while local < segment_end and code == CODE_OK:
+            local += 1
+            n1 = counters[0] + 1
+            j1 = 0 if j1 + 1 == n_phase else j1 + 1
+            hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
+                 nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
+            if n_in == 8:
+                dsum, vsum = _sweep8(amplification, gains, zeta, sigma, outputs)
+            else:
+                dsum, vsum = _sweep_inputs(amplification, gains, zeta, sigma, outputs)
+            counters[0] = n1
+            for r in range(f_index.shape[0]):
+                m_r = counters[1 + r] + 1
+                counters[1 + r] = 0 if m_r == f_index[r, 1] else m_r
+            _forcing_inputs(sigma, first_forcing, spec, f_index, f_table, f_ratio, counters,
+                            speed[local], accel[local])
+            dstar = mean[0] + dsum
+            vstar = vsum
             for f in range(first_forcing, n_in):
-                ext += rigid_gain[r, f] * sigma[f]
-            total = rigid[2, r] + ext
-            rho = rigid[0, r] + h * rigid[1, r] + 0.25 * h * h * total
-            rate = rigid[1, r] + 0.5 * h * total
-            rigid[0, r] = rho
-            rigid[1, r] = rate
-            rigid[2, r] = ext
-            dstar += rigid_out[r] * rho
-            vstar += rigid_out[r] * rate
-        previous = int(sc[STATE_REGIME])
-        d, r_, p, regime, flags, code = solve_lagged(
-            dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
-        if code == CODE_OK and not (np.isfinite(d) and np.isfinite(p) and np.isfinite(r_)):
-            code = CODE_NONFINITE
-        if code == CODE_OK and abs(d) > bound:
-            code = CODE_DEFLECTION_BOUND
-        if code != CODE_OK:
-            status[STATUS_STEP] = n1
-            status_value[0] = d if code != CODE_NO_SOLUTION else dstar
-            status_value[1] = p
-        else:
-            sc[STATE_TOOTH_FORCE] = p
-            sc[STATE_DEFLECTION] = d
-            sc[STATE_DEFLECTION_RATE] = r_
-            sc[STATE_REGIME] = regime
-            for k in range(n_coupling):
-                sc[STATE_COUPLING + k] = cpl_new[k]
-            for i in range(n_hook):
-                hook_state[i] = hook_new[i]
-            sigma[0] = -(p - k_ref * d)
-            for k in range(n_friction):
-                sigma[1 + k] = -cpl_new[3 + k] * p
+                dstar += chi[0, f] * sigma[f]
+                vstar += chi[1, f] * sigma[f]
             for r in range(n_rigid):
-                acc = 0.0
-                for m in range(first_forcing):
-                    acc += rigid_gain[r, m] * sigma[m]
-                rigid[0, r] += 0.25 * h * h * acc
-                rigid[1, r] += 0.5 * h * acc
-                rigid[2, r] += acc
-            if regime == REGIME_SEPARATED:
-                status[STATUS_SEPARATED] += 1
-            if n1 % every == 0:
-                column = status[STATUS_N_RECORDED]
-                if column < capacity:
-                    _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean,
-                            record_rigid)
-                    status[STATUS_N_RECORDED] = column + 1
+                ext = rigid_mean[r]
+                for f in range(first_forcing, n_in):
+                    ext += rigid_gain[r, f] * sigma[f]
+                total = rigid[2, r] + ext
+                rho = rigid[0, r] + h * rigid[1, r] + 0.25 * h * h * total
+                rate = rigid[1, r] + 0.5 * h * total
+                rigid[0, r] = rho
+                rigid[1, r] = rate
+                rigid[2, r] = ext
+                dstar += rigid_out[r] * rho
+                vstar += rigid_out[r] * rate
+            previous = int(sc[STATE_REGIME])
+            d, r_, p, regime, flags, code = solve_lagged(
+                dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
+            code = checked_step(code, d, r_, p, dstar, n1, bound, 1, status, status_value)
+            if code == CODE_OK:
+                accept_mesh_state(sc, p, d, r_, regime, flags, cpl_new, hook_state, hook_new,
+                                  status)
+                sigma[0] = -(p - k_ref * d)
+                for k in range(n_friction):
+                    sigma[1 + k] = -cpl_new[3 + k] * p
+                for r in range(n_rigid):
+                    acc = 0.0
+                    for m in range(first_forcing):
+                        acc += rigid_gain[r, m] * sigma[m]
+                    rigid[0, r] += 0.25 * h * h * acc
+                    rigid[1, r] += 0.5 * h * acc
+                    rigid[2, r] += acc
+                if n1 == next_record:
+                    next_record += every
+                    column = status[STATUS_N_RECORDED]
+                    if column < capacity:
+                        _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean,
+                                record_rigid)
+                        status[STATUS_N_RECORDED] = column + 1
     status[STATUS_CODE] = code
     if code == CODE_OK:
         status[STATUS_STEP] = counters[0]
