@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from gearrotor.geometry.contact_lines import (
@@ -195,8 +195,15 @@ def test_length_periodic_and_bounded(params, phase, shift):
     """Properties: L(phase + n) = L(phase); 0 <= each length <= b/cos(beta_b); ends in [0, g].
 
     Periodicity to 1e-9 relative (the phase is reduced modulo 1, which moves it by a few ulps
-    and L is Lipschitz); bounds exact up to round-off.
+    and L is Lipschitz for helical gears); bounds exact up to round-off.  A spur pair
+    (beta_b = 0) has jumps of L where a line enters or leaves the path (phase = 0 or
+    g_alpha / p_bt modulo 1): a phase within 1e-9 of a jump may be reduced to either side, so
+    such phases are left out of the periodicity check for spur pairs.
     """
+    if params["base_helix_angle"] == 0.0:
+        jumps = np.array([0.0, params["path_length"] / params["base_pitch"]]) % 1.0
+        offset = np.abs(((phase - jumps) + 0.5) % 1.0 - 0.5)
+        assume(offset.min() > 1e-9)
     lines = contact_line_segments(phase, **params)
     shifted = contact_line_segments(phase + shift, **params)
     b, g = params["face_width"], params["path_length"]
