@@ -459,13 +459,19 @@ class TableReader:
             raise self.error(name, f"{name} is None: remove the key or give {expect}", value)
         return value
 
+    def parse(self, raw: Any, dimension: str, name: str, index: int | None = None) -> Any:
+        """:func:`parse_quantity` of ``raw``, the value of key ``name`` (its item ``index``
+        if given), its errors naming that key and this table's file."""
+        key = self.key(name) if index is None else f"{self.key(name)}[{index}]"
+        return parse_quantity(raw, dimension, key=key, source=self.source)
+
     def quantity(self, name: str, dimension: str, default: Any = _REQUIRED,
                  bound: Bound | None = None) -> Any:
         if name not in self.data and default is not _REQUIRED:
             return default
         dim = _dimension(dimension)
         raw = self.get(name, _expected(dim))
-        value = parse_quantity(raw, dimension, key=self.key(name), source=self.source)
+        value = self.parse(raw, dimension, name)
         if isinstance(value, np.ndarray):
             raise self.error(name, f"{name} must be a single {dim.name}, got a list "
                              f"{describe_value(raw)}", raw)

@@ -21,7 +21,6 @@ from gearrotor.io.units import (
     TableReader,
     describe_value,
     nonnegative,
-    parse_quantity,
     positive,
 )
 
@@ -53,7 +52,7 @@ def _harmonics(t: TableReader) -> Any:
     if isinstance(raw, str):
         return t.option("stiffness_harmonics", s.OPTIONS["gear.stiffness_harmonics"],
                         "contact_lines")
-    value = parse_quantity(raw, "stiffness", key=t.key("stiffness_harmonics"), source=t.source)
+    value = t.parse(raw, "stiffness", "stiffness_harmonics")
     if np.ndim(value) != 2 or np.shape(value)[1] != 2 or np.shape(value)[0] < 1:
         raise t.error("stiffness_harmonics", 'stiffness_harmonics must be "contact_lines" or a '
                       "list of [k_cos, k_sin] pairs in N/m, e.g. [[3.8e7, -1.2e7]], got "

@@ -17,7 +17,6 @@ from gearrotor.io.units import (
     TableReader,
     describe_value,
     nonnegative,
-    parse_quantity,
     positive,
 )
 
@@ -92,8 +91,7 @@ def _speed_range(t: TableReader, name: str, default: s.SpeedRange,
         parts = tuple(raw)
     else:
         raise t.error(name, expect, raw)
-    start, stop = (parse_quantity(v, "angular_velocity", key=f"{t.key(name)}[{i}]",
-                                  source=t.source) for i, v in enumerate(parts[:2]))
+    start, stop = (t.parse(v, "angular_velocity", name, i) for i, v in enumerate(parts[:2]))
     count = parts[2]
     if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= max_count:
         raise t.error(name, f"{name}: count must be an integer in 1..{max_count}, got "

@@ -14,7 +14,6 @@ from gearrotor.io.units import (
     TableReader,
     describe_value,
     nonnegative,
-    parse_quantity,
     positive,
 )
 
@@ -45,7 +44,7 @@ def _per_node(t: TableReader, name: str, dimension: str, n_nodes: int, bound: Bo
     if not t.has(name):
         return 0.0
     raw = t.get(name, "one value or one per node")
-    value = parse_quantity(raw, dimension, key=t.key(name), source=t.source)
+    value = t.parse(raw, dimension, name)
     values = np.atleast_1d(value)
     if isinstance(value, np.ndarray) and values.shape != (n_nodes,):
         raise t.error(name, f"{name} has {values.size} values but {t.path} has {n_nodes} nodes:"
