@@ -241,6 +241,8 @@ CASES = [
     # ---------------------------------------------------------------- operating-map
     sweep("operating-map", "--speeds", SPEEDS, "--torques", "2500:1000:3",
           expect=("--torques", "'2500:1000:3'")),
+    cli("operating-map -o under a file", "operating-map", E, "--speeds", SPEEDS, "-o",
+        "{file}/map", expect=("-o", "{file}/map", "is a file, not a directory")),
     sweep("operating-map", "--speeds", SPEEDS, "--torques", "2500,x",
           expect=("--torques", "'2500,x'")),
     sweep("operating-map", "--speeds", SPEEDS, "--torques", "2500", "--viscosities", "-30",

@@ -25,7 +25,7 @@ __all__ = [
     "RunupOptions", "SimulationError", "SpeedProfile", "StoreMismatchError", "SweepError",
     "SweepPointError", "as_si", "linear_ramp", "load", "mesh_periods", "open_store",
     "operating_map_json", "parse_axis", "parse_values", "point_cost", "reproduce_presets",
-    "speed_axis",
+    "sensitivity_parameters", "sensitivity_variations", "speed_axis",
     "speed_grid", "stepped_profile", "store_result",
 ]
 

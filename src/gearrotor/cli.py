@@ -12,7 +12,6 @@ static equilibrium) exits with code 1.
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
@@ -27,23 +26,23 @@ import gearrotor.cli_runup  # noqa: F401  (registers runup and runup-rates on ma
 import gearrotor.cli_sweeps  # noqa: F401  (registers the sweep commands on main)
 from gearrotor.cli_common import (
     RPM,
-    SPEED_RPM,
-    TORQUE_N_M,
-    VISCOSITY_CP,
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
     _load,
     check_sweep_size,
     config_argument,
     count_option,
     json_option,
     main,
+    operating_point_options,
     output_option,
     parse_speed_grid,
     save_figures,
     speed_axis,
+    steps_per_period_option,
+    with_options,
+    write_json,
 )
 from gearrotor.cli_input import (
     OutputDir,
@@ -69,12 +68,7 @@ def _si(speed, torque, viscosity) -> dict[str, float | None]:
 
 @main.command()
 @config_argument
-@click.option("--speed", type=SPEED_RPM, default=None,
-              help="Speed of rotor 1 [rpm] (default: operating.speed of CONFIG).")
-@click.option("--torque", type=TORQUE_N_M, default=None,
-              help="Mean pinion torque [N m] (default: operating.torque of CONFIG).")
-@click.option("--viscosity", type=VISCOSITY_CP, default=None,
-              help="Oil viscosity [cP] (default: lubricant.viscosity of CONFIG).")
+@with_options(operating_point_options)
 @click.option("--periods", type=count_option(1, 1000), default=3, show_default=True,
               help="Mesh periods evaluated.")
 @output_option
@@ -106,20 +100,13 @@ SIMULATE_DATASET = f"{SIMULATE_STEM}.nc"
 
 @main.command()
 @config_argument
-@click.option("--speed", type=SPEED_RPM, default=None,
-              help="Speed of rotor 1 [rpm] (default: operating.speed of CONFIG).")
-@click.option("--torque", type=TORQUE_N_M, default=None,
-              help="Mean pinion torque [N m] (default: operating.torque of CONFIG).")
-@click.option("--viscosity", type=VISCOSITY_CP, default=None,
-              help="Oil viscosity [cP] (default: lubricant.viscosity of CONFIG).")
+@with_options(operating_point_options)
 @click.option("--periods", type=count_option(1), default=None,
               help="Mesh periods simulated in all (default: solver transient + record).")
 @click.option("--record", type=count_option(1), default=None,
               help="Mesh periods recorded at the end of the run (default: half of --periods, "
                    "or solver.record_periods).")
-@click.option("--steps-per-period", "steps_per_period", type=count_option(8, 100_000),
-              default=None,
-              help="Time steps per mesh period (default: solver.steps_per_mesh_period).")
+@steps_per_period_option
 @click.option("-o", "--output", "output", type=click.Path(file_okay=False), default=None,
               help=f"Directory: the dataset as DIR/{SIMULATE_DATASET} and the figures "
                    f"DIR/{SIMULATE_STEM}_*.png/svg (default: none, nothing is written).")
@@ -233,7 +220,7 @@ def run(config: str, output: str | None, bifurcation_speeds: str, map_speeds: st
                             map_speeds=map_speeds, map_torques=map_torques)
     summary["wall_time_s"] = time.perf_counter() - started
     summary["warnings"] = current_warnings()
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2))
+    write_json(out / "summary.json", summary)
     first_rpm = summary["campbell"]["first_critical_speed_rpm"]
     _emit(summary, as_json, [
         f"{model.source}: {summary['check']['dofs']} DOFs",

@@ -1,11 +1,13 @@
 """What every command of the `gearrotor` command line shares.
 
 The click group :data:`main` the commands register on, the options and option types
-they share (configuration argument, ``-o``, ``--json``, speeds, torques, viscosities,
-the per-point run and executor options of the sweep commands), the speed-grid parser,
-the error handling (:func:`_handle_errors`: bad input exits with code 2 and one line,
-a failed run with code 1) and the output (:func:`_emit`: the summary as lines or as
-one JSON object with its ``warnings``).  The command modules (``cli.py``,
+they share (configuration argument, ``-o``, ``--json``, the operating point, speeds,
+torques, viscosities, the per-point run and executor options of the sweep commands),
+the speed-grid parser, the error handling (:func:`_handle_errors`: bad input exits with
+code 2 and one line, a failed run or sweep point with code 1), the first checks of a
+sweep command (:func:`start_sweep`), the renaming of a stale store
+(:func:`rerun_if_stale`) and the output (:func:`_emit`: the summary as lines or as one
+JSON object with its ``warnings``; :func:`write_json`).  The command modules (``cli.py``,
 ``cli_linear.py``, ``cli_sweeps.py``, ``cli_maps.py``, ``cli_opmap.py``,
 ``cli_runup.py``, ``cli_report.py``) import from here; between themselves they import
 one way only (``cli.py`` registers them all; the layers are in pyproject.toml), so no
@@ -19,6 +21,7 @@ import json
 import math
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import click
@@ -30,6 +33,7 @@ from gearrotor.cli_input import (
     Number,
     UsageError,
     check_grid_size,
+    check_output,
     collect_warnings,
     current_warnings,
     format_duration,
@@ -46,9 +50,12 @@ def _handle_errors(func: Callable) -> Callable:
     """Turn input errors into one-line messages with exit code 2; gather the warnings.
 
     A configuration error or a bad argument of the API (:class:`gearrotor.ConfigError`,
-    :class:`gearrotor.InputError`) exits with code 2 naming the key and the value; a run
-    that gives no result (:class:`gearrotor.SimulationError`,
-    :class:`gearrotor.AnalysisError`, :class:`SimulationFailure`) with code 1.
+    :class:`gearrotor.InputError`) exits with code 2 naming the key and the value, a
+    sweep that cannot run as asked (:class:`gearrotor.SweepError`: a store of another
+    sweep, an unreachable scheduler) with code 2 and its message; a run that gives no
+    result (:class:`gearrotor.SimulationError`, :class:`gearrotor.AnalysisError`,
+    :class:`SimulationFailure`, a failed sweep point: :class:`gearrotor.SweepPointError`)
+    with code 1.
     """
 
     @functools.wraps(func)
@@ -61,8 +68,11 @@ def _handle_errors(func: Callable) -> Callable:
             raise UsageError(str(exc), key=exc.key or None, value=exc.value) from None
         except api.InputError as exc:
             raise UsageError(str(exc), key=exc.key, value=exc.value) from None
-        except (SimulationFailure, api.SimulationError, api.AnalysisError) as exc:
-            if as_json:
+        except api.SweepError as exc:
+            raise UsageError(str(exc)) from None
+        except (SimulationFailure, api.SimulationError, api.AnalysisError,
+                api.SweepPointError) as exc:
+            if as_json:  # under --json every error is JSON, these too
                 click.echo(json.dumps({"error": str(exc), "key": None, "value": None}))
             else:
                 click.echo(f"error: {exc}", err=True)
@@ -128,6 +138,11 @@ def _emit(payload: dict[str, Any], as_json: bool, lines: list[str]) -> None:
             click.echo(f"warning: {text}", err=True)
 
 
+def write_json(path: Path, payload: dict[str, Any]) -> None:
+    """``payload`` (a summary) as indented JSON in ``path``, NaN and inf as null."""
+    path.write_text(json.dumps(_json_safe(payload), indent=2) + "\n")
+
+
 def _json_safe(value):
     if isinstance(value, dict):
         return {k: _json_safe(v) for k, v in value.items()}
@@ -159,6 +174,32 @@ def count_option(minimum: int, maximum: int | None = None) -> Number:
     return Number(low=minimum, high=maximum, integer=True)
 
 
+#: ``--speed`` [rpm], ``--torque`` [N m] and ``--viscosity`` [cP] of one operating
+#: point (``mesh``, ``simulate``), each defaulting to the value of CONFIG.
+operating_point_options = [
+    click.option("--speed", type=SPEED_RPM, default=None,
+                 help="Speed of rotor 1 [rpm] (default: operating.speed of CONFIG)."),
+    click.option("--torque", type=TORQUE_N_M, default=None,
+                 help="Mean pinion torque [N m] (default: operating.torque of CONFIG)."),
+    click.option("--viscosity", type=VISCOSITY_CP, default=None,
+                 help="Oil viscosity [cP] (default: lubricant.viscosity of CONFIG)."),
+]
+steps_per_period_option = click.option(
+    "--steps-per-period", "steps_per_period", type=count_option(8, 100_000), default=None,
+    help="Time steps per mesh period (default: solver.steps_per_mesh_period).")
+
+
+def with_options(options: list[Callable]) -> Callable[[Callable], Callable]:
+    """A decorator adding ``options`` (click decorators) in their order in ``--help``."""
+
+    def decorate(func: Callable) -> Callable:
+        for option in reversed(options):
+            func = option(func)
+        return func
+
+    return decorate
+
+
 config_argument = click.argument("config", type=click.Path(exists=True, dir_okay=False))
 output_option = click.option(
     "-o", "--output", "output", type=click.Path(file_okay=False), default=None,
@@ -171,25 +212,6 @@ json_option = click.option("--json", "as_json", is_flag=True, help="Print one JS
 @click.version_option(package_name="gearrotor")
 def main() -> None:
     """Nonlinear dynamics of geared two-rotor systems (gear-rotor of CAES machines)."""
-
-
-def _sweep_errors(func: Callable) -> Callable:
-    """SweepError -> exit 2 with one message; SweepPointError -> exit 1."""
-
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):
-        try:
-            return func(*args, **kwargs)
-        except api.SweepPointError as exc:
-            if kwargs.get("as_json"):  # under --json every error is JSON, this one too
-                click.echo(json.dumps({"error": str(exc), "key": None, "value": None}))
-            else:
-                click.echo(f"error: {exc}", err=True)
-            sys.exit(1)
-        except api.SweepError as exc:
-            raise UsageError(str(exc)) from None
-
-    return wrapper
 
 
 class Periods(click.ParamType):
@@ -246,9 +268,7 @@ def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity
         click.option("--record", type=Periods(), default="200", show_default=True,
                      help="Recorded per point: mesh periods, or pinion revolutions with "
                           "'rev' (e.g. 258rev = 2 T_c for a 29/129 pair)."),
-        click.option("--steps-per-period", "steps_per_period", type=count_option(8, 100_000),
-                     default=None,
-                     help="Time steps per mesh period (default: solver.steps_per_mesh_period)."),
+        steps_per_period_option,
         click.option("--section", type=click.Choice(["mesh_period", "pinion_revolution",
                                                      "common_period"]),
                      default="mesh_period", show_default=True, help="Poincaré section."),
@@ -282,9 +302,7 @@ def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity
                      default=10.0, show_default=True,
                      help="Seconds to wait for --scheduler and its workers."),
     ]
-    for option in reversed(options):
-        func = option(func)
-    return func
+    return with_options(options)(func)
 
 
 def speed_axis(speeds: str, *, option: str = "--speeds"):
@@ -330,6 +348,34 @@ def executor_options(options: dict[str, Any]) -> dict[str, Any]:
     executor = _executor(options.pop("serial"), options.pop("scheduler"))
     return {"executor": executor, "workers": options.pop("workers"),
             "timeout": options.pop("timeout"), "resume": options.pop("resume")}
+
+
+def start_sweep(config_path: str, output: str, options: dict[str, Any]) -> tuple[api.Model,
+                                                                              dict[str, Any]]:
+    """The checks every sweep command makes first, in this order: the executor options
+    (:func:`executor_options`, removed from ``options``), the output directory, the
+    configuration.  Returns the model and the executor keywords of the API."""
+    run = executor_options(options)
+    check_output(output)
+    return _load(config_path), run
+
+
+def rerun_if_stale(run: Callable[[], dict[str, Any]], store: Path,
+                   what: str) -> dict[str, Any]:
+    """``run()``; if ``store`` is of another run (:class:`gearrotor.StoreMismatchError`:
+    the configuration, the grid or the code changed since), it is renamed
+    ``<store>.stale-N`` (said on stderr), not overwritten, and ``run()`` called again,
+    computing ``what`` afresh."""
+    try:
+        return run()
+    except api.StoreMismatchError as err:
+        n = 1
+        while store.with_name(f"{store.name}.stale-{n}").exists():
+            n += 1
+        stale = store.rename(store.with_name(f"{store.name}.stale-{n}"))
+        click.echo(f"note: {store} cannot be resumed ({err.reason}); kept as {stale}, "
+                   f"computing {what} again", err=True)
+        return run()
 
 
 def save_figures(result, out) -> list[str]:

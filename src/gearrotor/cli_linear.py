@@ -8,7 +8,6 @@ command parses its options, calls the method of the same name of
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +20,6 @@ from gearrotor.cli_common import (
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
     _load,
     config_argument,
     count_option,
@@ -30,6 +28,7 @@ from gearrotor.cli_common import (
     output_option,
     parse_speed_grid,
     save_figures,
+    write_json,
 )
 from gearrotor.cli_input import (
     OutputDir,
@@ -82,7 +81,7 @@ def check(config: str, output: str | None, as_json: bool) -> None:
     summary = _load(config, linear=True).check().summary
     with OutputDir(output) as out:
         if out is not None:
-            (out / "check.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+            write_json(out / "check.json", summary)
     _emit(summary, as_json, check_lines(summary))
 
 

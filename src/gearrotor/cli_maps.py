@@ -15,7 +15,6 @@ Every command resumes with ``--resume``, runs on the local Dask cluster by defau
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import Any
@@ -23,6 +22,7 @@ from typing import Any
 import click
 import numpy as np
 
+from gearrotor import api
 from gearrotor.cli_common import (
     MAX_TORQUE_N_M,
     MIN_VISCOSITY_CP,
@@ -30,18 +30,17 @@ from gearrotor.cli_common import (
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
     _load,
     _run_options,
-    _sweep_errors,
     check_sweep_size,
     config_argument,
-    executor_options,
     main,
     save_figures,
     speed_axis,
+    start_sweep,
+    write_json,
 )
-from gearrotor.cli_input import Number, OutputDir, check_output, format_counts
+from gearrotor.cli_input import Number, OutputDir, format_counts
 from gearrotor.cli_sweeps import write_sweep
 
 __all__ = ["critical_torque", "critical_viscosity", "sensitivity"]
@@ -83,10 +82,8 @@ def _run_critical(config_path: str, speeds: str, method: str, bracket, *, displa
                          f"--max-runs {max_runs}: scan at least the two ends, and allow at "
                          f"least as many runs per speed as the scan makes",
                          key="--scan", value=scan_points)
-    run = executor_options(options)
     axis = speed_axis(speeds)
-    check_output(output)
-    model = _load(config_path)
+    model, run = start_sweep(config_path, output, options)
     check_sweep_size(f"the {axis.name} grid", str(len(axis.values)), len(axis.values), model,
                      steps_per_period=steps_per_period, transient=transient, record=record,
                      lyapunov=True)
@@ -97,7 +94,7 @@ def _run_critical(config_path: str, speeds: str, method: str, bracket, *, displa
             max_runs=max_runs, store=out / CRITICAL_STORE, progress=not as_json, **run,
             **options)
     summary = result.summary | {"figures": save_figures(result, out)}
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     lines = [f"{summary['points_done']} of {summary['points']} speeds, {summary['runs']} runs: "
              + format_counts({k: v for k, v in summary["status_counts"].items() if v})]
     for rpm, value, state, side in zip(summary["speeds_rpm"], summary["critical"],
@@ -131,7 +128,6 @@ _MAX_RUNS = click.option("--max-runs", "max_runs", type=int, default=24, show_de
 @_MAX_RUNS
 @_run_options(viscosity=False, lyapunov=False, continuation=False)
 @_handle_errors
-@_sweep_errors
 def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance: float,
                        torque: float | None, **options) -> None:
     """Per speed, the viscosity where chaos ends (Fig. 10), its side found from the runs.
@@ -161,7 +157,6 @@ def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance
 @_MAX_RUNS
 @_run_options(torque=False, lyapunov=False, continuation=False)
 @_handle_errors
-@_sweep_errors
 def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: float | None,
                     tolerance: float, viscosity: float | None, **options) -> None:
     """Per speed, the torque where chaos starts, ÷ rated (Fig. 13), its side from the runs.
@@ -182,18 +177,6 @@ def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: f
                   viscosity=None if viscosity is None else viscosity * 1e-3, **options)
 
 
-def _parse_variations(text: str) -> list[float]:
-    try:
-        values = sorted({float(v) for v in text.split(",")})
-    except ValueError:
-        raise UsageError(f"--variations must be rates like 0.1,0.2,0.3, got {text!r}",
-                         key="--variations", value=text) from None
-    if not values or any(not (0 < v < 1) for v in values):
-        raise UsageError(f"--variations must be rates in (0, 1), got {text!r}",
-                         key="--variations", value=text)
-    return values
-
-
 @main.command()
 @config_argument
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
@@ -203,7 +186,6 @@ def _parse_variations(text: str) -> list[float]:
               help="Parameters varied: viscosity, torque or both.")
 @_run_options(lyapunov=False)
 @_handle_errors
-@_sweep_errors
 def sensitivity(config: str, speeds: str, variations: str, parameters: str,
                 **options) -> None:
     """Chaotic speed range Q and its variation rate |ΔQ/Q| against |Δη/η0| and |ΔM/M| (Fig. 14).
@@ -211,22 +193,16 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
     One speed sweep per parameter value p0 (1 ± rate), continuation along the speed,
     chains in parallel; each point estimates the largest Lyapunov exponent.
     """
-    rates = _parse_variations(variations)
-    names = [p.strip() for p in parameters.split(",") if p.strip()]
-    if not names or any(n not in ("viscosity", "torque") for n in names) or len(
-            set(names)) != len(names):
-        raise UsageError(f"--parameters must list viscosity and/or torque, got {parameters!r}",
-                         key="--parameters", value=parameters)
+    rates = api.sensitivity_variations(variations, name="--variations")
+    names = api.sensitivity_parameters(parameters, name="--parameters")
     axis = speed_axis(speeds)
     if len(axis) < 2:
         raise UsageError(f"--speeds: sensitivity needs N >= 2 speeds, got {speeds!r}: Q is the "
                          "number of chaotic speeds times the grid step, which one speed does "
                          "not have (run bifurcation or sweep for one speed)",
                          key="--speeds", value=speeds)
-    run = executor_options(options)
     output, as_json = options.pop("output"), options.pop("as_json")
-    check_output(output)
-    model = _load(config)
+    model, run = start_sweep(config, output, options)
     points = len(axis.values) * (2 * len(rates) + 1)
     check_sweep_size("the sweep grid", f"{len(axis.values)} x {2 * len(rates) + 1}", points,
                      model, steps_per_period=options["steps_per_period"],
@@ -240,7 +216,7 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
     for name, sub in result.results.items():
         write_sweep(sub, out / name)
     summary = result.summary | {"figures": save_figures(result, out)}
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     lines = []
     for name, entry in summary["parameters"].items():
         lines.append(f"{name}: Q = " + ", ".join(

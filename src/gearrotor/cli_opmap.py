@@ -14,7 +14,6 @@ is written.
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
@@ -27,15 +26,14 @@ from gearrotor.cli_common import (
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
-    _load,
     _run_options,
-    _sweep_errors,
     config_argument,
-    executor_options,
     main,
+    rerun_if_stale,
     save_figures,
     speed_axis,
+    start_sweep,
+    write_json,
 )
 
 __all__ = ["STORE_NAME", "operating_map", "parse_values", "run_operating_map",
@@ -69,9 +67,9 @@ def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
                       timeout, progress: bool = True) -> dict[str, Any]:
     """Run (or resume) the map and return its summary (also written to DIR/summary.json)."""
     started = time.perf_counter()
-    run = executor_options({"serial": serial, "scheduler": scheduler, "workers": workers,
-                            "timeout": timeout, "resume": resume})
-    model = _load(config_path)
+    model, run = start_sweep(config_path, output, {
+        "serial": serial, "scheduler": scheduler, "workers": workers, "timeout": timeout,
+        "resume": resume})
     speed = speed_axis(speeds)
     if torques is not None:  # checked here, for messages that name the options
         parse_values(torques, option="--torques", unit="N m")
@@ -85,7 +83,7 @@ def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
                                  progress=progress and not as_json, **run)
     summary = result.summary | {"figures": write_map_figures(result, out)}
     summary["wall_time_s"] = time.perf_counter() - started
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     return summary
 
 
@@ -129,7 +127,6 @@ def summary_lines(summary: dict[str, Any]) -> list[str]:
               help="START:STOP:N or V1,V2,... in cP (default: lubricant.viscosity).")
 @_run_options(torque=False, viscosity=False, continuation=False)
 @_handle_errors
-@_sweep_errors
 def operating_map(config: str, speeds: str, torques: str | None, viscosities: str | None,
                   **options) -> None:
     """Operating-risk maps: each criterion's margin over speed x torque (x viscosity).
@@ -169,14 +166,4 @@ def main_job_operating_map(config_path: str, output: Path, speeds: str, torques:
             resume=(Path(output) / STORE_NAME).exists(), scheduler=None, workers=None,
             serial=False, timeout=10.0, progress=progress)
 
-    try:
-        return run()
-    except api.StoreMismatchError as err:
-        store = Path(output) / STORE_NAME
-        n = 1
-        while store.with_name(f"{STORE_NAME}.stale-{n}").exists():
-            n += 1
-        stale = store.rename(store.with_name(f"{STORE_NAME}.stale-{n}"))
-        click.echo(f"note: {store} cannot be resumed ({err.reason}); kept as {stale}, "
-                   "computing the map again", err=True)
-        return run()
+    return rerun_if_stale(run, Path(output) / STORE_NAME, "the map")

@@ -28,6 +28,8 @@ from gearrotor.cli_common import (
     main,
     output_option,
     save_figures,
+    with_options,
+    write_json,
 )
 from gearrotor.cli_input import Number, OutputDir, check_output
 
@@ -37,6 +39,15 @@ _DWELL = Number("s", low=0.0)
 _STEPS = Number(low=8, high=4096, integer=True)
 _COUNT = Number(low=1, high=1_000_000, integer=True)
 _WORKERS = Number(low=1, high=1024, integer=True)
+
+#: The options of both commands after the speeds: the nodes tracked, the time step.
+_NODES_AND_STEPS = [
+    click.option("--node", "nodes", type=int, multiple=True,
+                 help="Global node (repeatable); default: runup.nodes or analysis.bode_nodes."),
+    click.option("--steps-per-period", "steps_per_period", type=_STEPS, default=None,
+                 help="Time steps per mesh period (default: solver.steps_per_mesh_period)."),
+]
+
 
 def _parse_table(text: str):
     """``T:RPM,T:RPM,...`` (seconds, rpm) -> (times [s], speeds [rad/s])."""
@@ -139,10 +150,7 @@ def _nodes(cfg, system, nodes):
 @click.option("--table", default=None,
               help="Profile points T:RPM,T:RPM,... (s, rpm) (default: runup.table of CONFIG, "
                    "used when --from and --to are not given).")
-@click.option("--node", "nodes", type=int, multiple=True,
-              help="Global node (repeatable); default: runup.nodes or analysis.bode_nodes.")
-@click.option("--steps-per-period", "steps_per_period", type=_STEPS, default=None,
-              help="Time steps per mesh period (default: solver.steps_per_mesh_period).")
+@with_options(_NODES_AND_STEPS)
 @click.option("--segment-steps", type=_COUNT, default=None,
               help="Steps with one step length and one set of speed parameters (default 64).")
 @click.option("--band-width", type=_POSITIVE_RPM, default=None,
@@ -197,10 +205,7 @@ STORE_NAME = "runup_rates.zarr"
               help="Start speed [rpm] (default: runup.start of CONFIG).")
 @click.option("--to", "stop", type=SPEED_RPM, default=None,
               help="End speed [rpm] (default: runup.stop of CONFIG).")
-@click.option("--node", "nodes", type=int, multiple=True,
-              help="Global node (repeatable); default: runup.nodes or analysis.bode_nodes.")
-@click.option("--steps-per-period", "steps_per_period", type=_STEPS, default=None,
-              help="Time steps per mesh period (default: solver.steps_per_mesh_period).")
+@with_options(_NODES_AND_STEPS)
 @click.option("-o", "--output", "output", type=click.Path(file_okay=False), required=True,
               help="Directory of the sweep store, the table and the figures.")
 @click.option("--resume", is_flag=True, help="Continue the store in OUTPUT (only new rates).")
@@ -269,13 +274,8 @@ def runup_rates_command(config, rates, start, stop, nodes, steps_per_period, out
 
 def _write_rates(result, out: Path) -> None:
     """``summary.json``, ``rates.csv`` and the figures of :func:`gearrotor.api.runup_rates`."""
-    import json
-
-    from gearrotor.cli_common import _json_safe
-
     summary = result.summary
-
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     lines = ["rate_rpm_per_s,node,peak_amplitude_m,peak_speed_rpm"]
     for row in summary["rates"]:
         lines += [f"{row['rate_rpm_per_s']:.6g},{n['node']},{n['peak_amplitude_m']:.6e},"

@@ -11,7 +11,6 @@ points for ``--resume``.
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from collections.abc import Sequence
@@ -26,17 +25,16 @@ from gearrotor.cli_common import (
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
-    _load,
     _run_options,
-    _sweep_errors,
     check_sweep_size,
     config_argument,
-    executor_options,
     json_option,
     main,
+    rerun_if_stale,
     save_figures,
     speed_axis,
+    start_sweep,
+    write_json,
 )
 from gearrotor.cli_input import (
     Number,
@@ -67,16 +65,14 @@ def write_sweep(result, out: Path) -> dict[str, Any]:
     """The figures and summary.json of a sweep result in ``out``; the summary written."""
     summary = result.summary | {"figures": save_figures(result, out),
                                 "warnings": current_warnings()}
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     return summary
 
 
 def _run(config_path: str, axes: Sequence, *, output, as_json, emit=True,
          overrides=None, labels: Sequence[str] | None = None, **options) -> dict[str, Any]:
     """Check the sweep's size, run it into ``output`` and write its figures and summary."""
-    run = executor_options(options)
-    check_output(output)
-    model = _load(config_path)
+    model, run = start_sweep(config_path, output, options)
     values = _si_options(options)
     points = 1
     for a in axes:
@@ -129,7 +125,6 @@ def _summary_lines(summary: dict[str, Any]) -> list[str]:
               help="START:STOP:N in rpm of rotor 1 (V:V:1 or V: one speed).")
 @_run_options
 @_handle_errors
-@_sweep_errors
 def bifurcation(config: str, speeds: str, **options) -> None:
     """Bifurcation diagram against the speed: Poincaré samples, classes, Fig. 7 channels."""
     _run(config, [speed_axis(speeds)], **options)
@@ -147,7 +142,6 @@ def bifurcation(config: str, speeds: str, **options) -> None:
                    "each matched value scaled from its own.")
 @_run_options
 @_handle_errors
-@_sweep_errors
 def sweep(config: str, params: tuple[str, ...], **options) -> None:
     """Sweep 1 to 3 configuration values (continuation along the speed if swept)."""
     for text in params:  # before parse_axis builds the values of a huge grid
@@ -171,7 +165,6 @@ def sweep(config: str, params: tuple[str, ...], **options) -> None:
               help="Directory for the figures.")
 @json_option
 @_handle_errors
-@_sweep_errors
 def plot(store: str, output: str, as_json: bool) -> None:
     """Redraw the figures (bifurcation, response panels) of a sweep STORE."""
     check_output(output)
@@ -203,7 +196,6 @@ def plot(store: str, output: str, as_json: bool) -> None:
               help="The constant friction coefficient (default: tribology.constant_friction).")
 @_run_options
 @_handle_errors
-@_sweep_errors
 def compare_friction(config: str, speeds: str, friction: float | None, **options) -> None:
     """Flash temperature, mu and P vs speed: lubrication-state friction against a constant mu.
 
@@ -211,10 +203,8 @@ def compare_friction(config: str, speeds: str, friction: float | None, **options
     DIR/compare_friction.png/svg, the paper's central comparison.
     """
     axis = speed_axis(speeds)
-    run = executor_options(options)
     output, as_json = options.pop("output"), options.pop("as_json")
-    check_output(output)
-    model = _load(config)
+    model, run = start_sweep(config, output, options)
     values = _si_options(options)
     check_sweep_size(f"the {axis.name} grid", str(len(axis.values)), len(axis.values), model,
                      steps_per_period=values.get("steps_per_period"),
@@ -260,16 +250,6 @@ def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
                     as_json=not progress, resume=True, scheduler=None, workers=None,
                     serial=True, timeout=10.0, emit=False)
 
-    try:
-        return run()
-    except api.StoreMismatchError as err:
-        store = Path(output) / STORE_NAME
-        n = 1
-        while store.with_name(f"{STORE_NAME}.stale-{n}").exists():
-            n += 1
-        stale = store.rename(store.with_name(f"{STORE_NAME}.stale-{n}"))
-        click.echo(f"note: {store} cannot be resumed ({err.reason}); kept as {stale}, "
-                   "computing the diagram again", err=True)
-        return run()
+    return rerun_if_stale(run, Path(output) / STORE_NAME, "the diagram")
 
 

@@ -244,6 +244,45 @@ _SENSITIVITY_PATHS = {"viscosity": ("lubricant.viscosity", "Pa s", "cP", 1e3),
                       "torque": ("operating.torque", "N m", "N m", 1.0)}
 
 
+def sensitivity_variations(value: Any, *, name: str = "variations") -> list[float]:
+    """The variation rates of :func:`sensitivity`, each in (0, 1), sorted, each once.
+
+    ``value``: a sequence of rates or their text ``"R1,R2,..."``; ``name`` is what an
+    :class:`InputError` calls it (the option of the command line, ``--variations``).
+
+    >>> sensitivity_variations("0.4, 0.2")
+    [0.2, 0.4]
+    """
+    try:
+        rates = sorted({float(v) for v in (value.split(",") if isinstance(value, str)
+                                           else value)})
+    except ValueError:
+        raise InputError(f"{name} must be rates like 0.1,0.2,0.3, got {value!r}", key=name,
+                         value=value) from None
+    if not rates or any(not (0 < v < 1) for v in rates):
+        raise InputError(f"{name} must be rates in (0, 1), got {value!r}", key=name,
+                         value=value)
+    return rates
+
+
+def sensitivity_parameters(value: Any, *, name: str = "parameters") -> list[str]:
+    """The parameters :func:`sensitivity` varies: ``viscosity`` and/or ``torque``, each once.
+
+    ``value``: a sequence of names or their text ``"viscosity,torque"``; ``name`` is what
+    an :class:`InputError` calls it (the option of the command line, ``--parameters``).
+
+    >>> sensitivity_parameters("viscosity, torque")
+    ['viscosity', 'torque']
+    """
+    names = ([p.strip() for p in value.split(",") if p.strip()] if isinstance(value, str)
+             else list(value))
+    if (not names or any(n not in _SENSITIVITY_PATHS for n in names)
+            or len(set(names)) != len(names)):
+        raise InputError(f"{name} must list viscosity and/or torque, got {value!r}",
+                         key=name, value=value)
+    return names
+
+
 def sensitivity(model, speeds: Any, *, variations: tuple[float, ...] = (0.2, 0.4),
                 parameters: tuple[str, ...] = ("viscosity", "torque"),
                 store: str | Path | None = None, **run: Any) -> Result:
@@ -278,15 +317,8 @@ def sensitivity(model, speeds: Any, *, variations: tuple[float, ...] = (0.2, 0.4
     from gearrotor.analysis.sweep import SweepAxis
 
     started = time.perf_counter()
-    rates = sorted({float(v) for v in variations})
-    if not rates or any(not (0 < v < 1) for v in rates):
-        raise InputError(f"variations must be rates in (0, 1), got {variations!r}",
-                         key="variations", value=variations)
-    names = list(parameters)
-    if (not names or any(n not in _SENSITIVITY_PATHS for n in names)
-            or len(set(names)) != len(names)):
-        raise InputError(f"parameters must list viscosity and/or torque, got {parameters!r}",
-                         key="parameters", value=parameters)
+    rates = sensitivity_variations(variations)
+    names = sensitivity_parameters(parameters)
     axis = speed_axis(speeds)
     if len(axis) < 2:
         raise InputError(f"sensitivity needs N >= 2 speeds, got {speeds!r}: Q is the number "
