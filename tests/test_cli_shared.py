@@ -118,3 +118,19 @@ def test_mesh_and_simulate_share_the_operating_point_options():
 
     assert options("mesh") == options("simulate")
     assert set(options("mesh")) == {"speed", "torque", "viscosity"}
+
+
+def test_a_failing_rate_of_runup_rates_exits_1_with_its_message(tmp_path, monkeypatch):
+    """A rate whose run fails (a SweepPointError of the sweep) is reported like a failed
+    point of every sweep command: its message on stderr, exit code 1."""
+    import gearrotor.analysis.runup as runup
+
+    def failing(*args, **kwargs):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(runup, "rate_point", failing)
+    result = CliRunner().invoke(main, ["runup-rates", EXAMPLE, "--rates", "500", "--from",
+                                       "1000", "--to", "2000", "--serial",
+                                       "-o", str(tmp_path / "out")])
+    assert result.exit_code == 1, result.output
+    assert result.stderr.startswith("error: ") and "boom" in result.stderr

@@ -53,9 +53,8 @@ def _handle_errors(func: Callable) -> Callable:
     :class:`gearrotor.InputError`) exits with code 2 naming the key and the value, a
     sweep that cannot run as asked (:class:`gearrotor.SweepError`: a store of another
     sweep, an unreachable scheduler) with code 2 and its message; a run that gives no
-    result (:class:`gearrotor.SimulationError`, :class:`gearrotor.AnalysisError`,
-    :class:`SimulationFailure`, a failed sweep point: :class:`gearrotor.SweepPointError`)
-    with code 1.
+    result (:class:`gearrotor.SimulationError`, :class:`gearrotor.AnalysisError`, a
+    failed sweep point: :class:`gearrotor.SweepPointError`) with code 1.
     """
 
     @functools.wraps(func)
@@ -70,8 +69,7 @@ def _handle_errors(func: Callable) -> Callable:
             raise UsageError(str(exc), key=exc.key, value=exc.value) from None
         except api.SweepError as exc:
             raise UsageError(str(exc)) from None
-        except (SimulationFailure, api.SimulationError, api.AnalysisError,
-                api.SweepPointError) as exc:
+        except (api.SimulationError, api.AnalysisError, api.SweepPointError) as exc:
             if as_json:  # under --json every error is JSON, these too
                 click.echo(json.dumps({"error": str(exc), "key": None, "value": None}))
             else:
@@ -79,10 +77,6 @@ def _handle_errors(func: Callable) -> Callable:
             sys.exit(1)
 
     return wrapper
-
-
-class SimulationFailure(Exception):
-    """A run that produced no valid result (reported with exit code 1)."""
 
 
 def parse_speed_grid(text: str, *, option: str, positive_start: bool = False,

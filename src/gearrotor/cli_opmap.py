@@ -36,8 +36,7 @@ from gearrotor.cli_common import (
     write_json,
 )
 
-__all__ = ["STORE_NAME", "operating_map", "parse_values", "run_operating_map",
-           "write_map_figures"]
+__all__ = ["STORE_NAME", "operating_map", "parse_values", "run_operating_map"]
 
 STORE_NAME = "operating_map.zarr"
 
@@ -54,11 +53,6 @@ def parse_values(text: str, *, option: str, unit: str) -> list[float]:
         return api.parse_values(text, name=option, unit=unit)
     except api.InputError as exc:
         raise UsageError(str(exc), key=option, value=text) from None
-
-
-def write_map_figures(result, out: Path) -> list[str]:
-    """The map's figures (.png and .svg) of an operating-map result; returns the paths."""
-    return save_figures(result, out)
 
 
 def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
@@ -81,7 +75,7 @@ def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
                                  steps_per_period=steps_per_period, section=section,
                                  lyapunov=with_lyapunov, store=out / STORE_NAME,
                                  progress=progress and not as_json, **run)
-    summary = result.summary | {"figures": write_map_figures(result, out)}
+    summary = result.summary | {"figures": save_figures(result, out)}
     summary["wall_time_s"] = time.perf_counter() - started
     write_json(out / "summary.json", summary)
     return summary
@@ -145,7 +139,7 @@ def redraw(ds, store: str, output: str) -> tuple[dict[str, Any], list[str]]:
     out = Path(output)
     out.mkdir(parents=True, exist_ok=True)
     result = api.store_result(ds, store)
-    summary = result.summary | {"wall_time_s": 0.0, "figures": write_map_figures(result, out)}
+    summary = result.summary | {"wall_time_s": 0.0, "figures": save_figures(result, out)}
     return summary, summary_lines(summary)[:-1] + summary["figures"]
 
 

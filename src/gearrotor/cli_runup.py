@@ -18,7 +18,6 @@ from gearrotor import api
 from gearrotor.cli_common import (
     RPM,
     SPEED_RPM,
-    SimulationFailure,
     UsageError,
     _emit,
     _handle_errors,
@@ -253,9 +252,7 @@ def runup_rates_command(config, rates, start, stop, nodes, steps_per_period, out
                                        store=out / STORE_NAME, resume=resume,
                                        executor=executor, workers=workers,
                                        progress=not as_json)
-    except api.SweepPointError as exc:
-        raise SimulationFailure(str(exc)) from None
-    except api.SweepError as exc:
+    except api.SweepError as exc:  # a failed rate (SweepPointError) exits 1 as usual
         raise UsageError(str(exc), key="-o", value=output) from None
     summary, peaks, rows = result.summary, result.peaks, result.summary["rates"]
     _write_rates(result, out)
