@@ -25,6 +25,7 @@ import gearrotor.cli_report  # noqa: F401  (registers the reproduce command on m
 import gearrotor.cli_runup  # noqa: F401  (registers runup and runup-rates on main)
 import gearrotor.cli_sweeps  # noqa: F401  (registers the sweep commands on main)
 from gearrotor.cli_common import (
+    MAIN_JOB_OPTIONS,
     RPM,
     UsageError,
     _emit,
@@ -38,6 +39,7 @@ from gearrotor.cli_common import (
     operating_point_options,
     output_option,
     parse_speed_grid,
+    rerun_if_stale,
     save_figures,
     speed_axis,
     steps_per_period_option,
@@ -53,7 +55,9 @@ from gearrotor.cli_input import (
     format_quantity,
 )
 from gearrotor.cli_linear import check_lines, write_bode, write_campbell
+from gearrotor.cli_opmap import STORE_NAME as MAP_STORE
 from gearrotor.cli_opmap import main_job_operating_map
+from gearrotor.cli_sweeps import STORE_NAME as SWEEP_STORE
 from gearrotor.cli_sweeps import main_job_bifurcation
 
 __all__ = ["UsageError", "check_lines", "main", "parse_speed_grid"]
@@ -213,8 +217,10 @@ def run(config: str, output: str | None, bifurcation_speeds: str, map_speeds: st
     model = _load(config)
     if axis is not None:
         check_sweep_size("--bifurcation-speeds", bifurcation_speeds, len(axis.values),
-                         model, steps_per_period=None, transient=300, record=200,
-                         lyapunov=True, store=False)
+                         model, steps_per_period=MAIN_JOB_OPTIONS["steps_per_period"],
+                         transient=MAIN_JOB_OPTIONS["transient"],
+                         record=MAIN_JOB_OPTIONS["record"],
+                         lyapunov=MAIN_JOB_OPTIONS["with_lyapunov"], store=False)
     with OutputDir(output) as out:
         summary = _main_job(config, model, out, bifurcation_speeds, as_json,
                             map_speeds=map_speeds, map_torques=map_torques)
@@ -252,11 +258,16 @@ def _main_job(config: str, model, out: Path, bifurcation_speeds: str,
     bode = model.bode()
     write_bode(bode, out)
     summary["bode"] = bode.summary
+    # A store of another sweep (the configuration, the grid or the code changed since) is
+    # not overwritten: it is renamed <store>.stale-N (said on stderr), the part computed again.
     if bifurcation_speeds:
-        summary["bifurcation"] = main_job_bifurcation(config, out / "bifurcation",
-                                                      bifurcation_speeds,
-                                                      progress=not as_json)
+        summary["bifurcation"] = rerun_if_stale(
+            lambda: main_job_bifurcation(config, out / "bifurcation", bifurcation_speeds,
+                                         progress=not as_json),
+            out / "bifurcation" / SWEEP_STORE, "the diagram")
     if map_speeds:
-        summary["operating_map"] = main_job_operating_map(
-            config, out / "operating_map", map_speeds, map_torques, progress=not as_json)
+        summary["operating_map"] = rerun_if_stale(
+            lambda: main_job_operating_map(config, out / "operating_map", map_speeds,
+                                           map_torques, progress=not as_json),
+            out / "operating_map" / MAP_STORE, "the map")
     return summary

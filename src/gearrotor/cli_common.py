@@ -304,6 +304,14 @@ def speed_axis(speeds: str, *, option: str = "--speeds"):
     return api.speed_axis(parse_speed_grid(speeds, option=option, positive_start=True))
 
 
+#: The options of every point of the main job (`gearrotor run`: its bifurcation diagram
+#: and its operating map): 300 transient + 200 recorded mesh periods, the configured
+#: steps per period, the mesh-period section, the Lyapunov exponent (so that the stable
+#: and the chaotic points are classified); the executor's defaults.
+MAIN_JOB_OPTIONS: dict[str, Any] = {
+    "transient": 300, "record": 200, "steps_per_period": None, "section": "mesh_period",
+    "with_lyapunov": True, "scheduler": None, "workers": None, "timeout": 10.0}
+
 #: Sweep size limits: points of one grid, and its estimated cost on one core
 #: (:func:`gearrotor.point_cost`: the full model's 1.5e6 steps/s, twice that with the
 #: Lyapunov exponent).

@@ -23,13 +23,13 @@ import numpy as np
 
 from gearrotor import api
 from gearrotor.cli_common import (
+    MAIN_JOB_OPTIONS,
     UsageError,
     _emit,
     _handle_errors,
     _run_options,
     config_argument,
     main,
-    rerun_if_stale,
     save_figures,
     speed_axis,
     start_sweep,
@@ -145,19 +145,14 @@ def redraw(ds, store: str, output: str) -> tuple[dict[str, Any], list[str]]:
 
 def main_job_operating_map(config_path: str, output: Path, speeds: str, torques: str, *,
                            viscosity_cP: float = 30.0, progress: bool = True) -> dict[str, Any]:
-    """The coarse operating map of the main job (`gearrotor run`), default run options.
+    """The coarse operating map of the main job (`gearrotor run`), with its options.
 
-    Local cluster (one worker per core), converged Lyapunov exponent; an existing store in
-    ``output`` is resumed.  A store of another map (configuration, grid or code changed)
-    is not overwritten: it is renamed ``operating_map.zarr.stale-N`` (said on stderr) and
-    the map computed again.
+    Local cluster (one worker per core), the options of :data:`MAIN_JOB_OPTIONS` (the
+    converged Lyapunov exponent); an existing store in ``output`` is resumed.  A store of
+    another map (configuration, grid or code changed) raises
+    :class:`gearrotor.StoreMismatchError` (`run` keeps it aside and calls again).
     """
-    def run() -> dict[str, Any]:
-        return run_operating_map(
-            config_path, speeds=speeds, torques=torques, viscosities=f"{viscosity_cP:g}",
-            transient=300, record=200, steps_per_period=None, section="mesh_period",
-            with_lyapunov=True, output=str(output), as_json=not progress,
-            resume=(Path(output) / STORE_NAME).exists(), scheduler=None, workers=None,
-            serial=False, timeout=10.0, progress=progress)
-
-    return rerun_if_stale(run, Path(output) / STORE_NAME, "the map")
+    return run_operating_map(
+        config_path, speeds=speeds, torques=torques, viscosities=f"{viscosity_cP:g}",
+        **MAIN_JOB_OPTIONS, output=str(output), as_json=not progress,
+        resume=(Path(output) / STORE_NAME).exists(), serial=False, progress=progress)

@@ -21,6 +21,7 @@ import click
 
 from gearrotor import api
 from gearrotor.cli_common import (
+    MAIN_JOB_OPTIONS,
     MAX_SWEEP_POINTS,
     UsageError,
     _emit,
@@ -30,7 +31,6 @@ from gearrotor.cli_common import (
     config_argument,
     json_option,
     main,
-    rerun_if_stale,
     save_figures,
     speed_axis,
     start_sweep,
@@ -45,8 +45,8 @@ from gearrotor.cli_input import (
     format_quantity,
 )
 
-__all__ = ["bifurcation", "compare_friction", "main_job_bifurcation", "plot", "sweep",
-           "write_sweep"]
+__all__ = ["STORE_NAME", "bifurcation", "compare_friction", "main_job_bifurcation", "plot",
+           "sweep", "write_sweep"]
 
 STORE_NAME = "sweep.zarr"
 
@@ -232,24 +232,16 @@ def compare_friction(config: str, speeds: str, friction: float | None, **options
 
 def main_job_bifurcation(config_path: str, output: Path, speeds: str, *,
                          progress: bool = True) -> dict[str, Any]:
-    """The bifurcation diagram of the main job (`gearrotor run`), with the default options.
+    """The bifurcation diagram of the main job (`gearrotor run`), with its options.
 
-    Serial up-sweep with continuation and the largest Lyapunov exponent (so that the
-    points are classified: stable periodic or chaotic; without it a 200-mesh-period
-    record classifies nothing); an existing store in ``output`` is resumed (nothing
-    recomputed when the configuration is unchanged).  A store of another sweep (the
-    configuration, the grid or the code changed since) is not overwritten: it is
-    renamed ``sweep.zarr.stale-N`` (said on stderr) and the diagram computed again.
+    Serial up-sweep with continuation and the options of :data:`MAIN_JOB_OPTIONS` (the
+    largest Lyapunov exponent, so that the points are classified: stable periodic or
+    chaotic; without it a 200-mesh-period record classifies nothing); an existing store
+    in ``output`` is resumed (nothing recomputed when the configuration is unchanged).
+    A store of another sweep raises :class:`gearrotor.StoreMismatchError` (`run` keeps
+    it aside and calls again).
     """
-    axis = speed_axis(speeds, option="--bifurcation-speeds")
-
-    def run() -> dict[str, Any]:
-        return _run(config_path, [axis], torque=None, viscosity=None, transient=300,
-                    record=200, steps_per_period=None, section="mesh_period",
-                    with_lyapunov=True, continuation="up", output=str(output),
-                    as_json=not progress, resume=True, scheduler=None, workers=None,
-                    serial=True, timeout=10.0, emit=False)
-
-    return rerun_if_stale(run, Path(output) / STORE_NAME, "the diagram")
-
-
+    return _run(config_path, [speed_axis(speeds, option="--bifurcation-speeds")],
+                **MAIN_JOB_OPTIONS, torque=None, viscosity=None, continuation="up",
+                output=str(output), as_json=not progress, resume=True, serial=True,
+                emit=False)
