@@ -12,7 +12,6 @@ static equilibrium) exits with code 1.
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
@@ -26,24 +25,26 @@ import gearrotor.cli_report  # noqa: F401  (registers the reproduce command on m
 import gearrotor.cli_runup  # noqa: F401  (registers runup and runup-rates on main)
 import gearrotor.cli_sweeps  # noqa: F401  (registers the sweep commands on main)
 from gearrotor.cli_common import (
+    MAIN_JOB_OPTIONS,
     RPM,
-    SPEED_RPM,
-    TORQUE_N_M,
-    VISCOSITY_CP,
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
     _load,
     check_sweep_size,
     config_argument,
     count_option,
     json_option,
     main,
+    operating_point_options,
     output_option,
     parse_speed_grid,
+    rerun_if_stale,
     save_figures,
     speed_axis,
+    steps_per_period_option,
+    with_options,
+    write_json,
 )
 from gearrotor.cli_input import (
     OutputDir,
@@ -54,7 +55,9 @@ from gearrotor.cli_input import (
     format_quantity,
 )
 from gearrotor.cli_linear import check_lines, write_bode, write_campbell
+from gearrotor.cli_opmap import STORE_NAME as MAP_STORE
 from gearrotor.cli_opmap import main_job_operating_map
+from gearrotor.cli_sweeps import STORE_NAME as SWEEP_STORE
 from gearrotor.cli_sweeps import main_job_bifurcation
 
 __all__ = ["UsageError", "check_lines", "main", "parse_speed_grid"]
@@ -69,12 +72,7 @@ def _si(speed, torque, viscosity) -> dict[str, float | None]:
 
 @main.command()
 @config_argument
-@click.option("--speed", type=SPEED_RPM, default=None,
-              help="Speed of rotor 1 [rpm] (default: operating.speed of CONFIG).")
-@click.option("--torque", type=TORQUE_N_M, default=None,
-              help="Mean pinion torque [N m] (default: operating.torque of CONFIG).")
-@click.option("--viscosity", type=VISCOSITY_CP, default=None,
-              help="Oil viscosity [cP] (default: lubricant.viscosity of CONFIG).")
+@with_options(operating_point_options)
 @click.option("--periods", type=count_option(1, 1000), default=3, show_default=True,
               help="Mesh periods evaluated.")
 @output_option
@@ -106,20 +104,13 @@ SIMULATE_DATASET = f"{SIMULATE_STEM}.nc"
 
 @main.command()
 @config_argument
-@click.option("--speed", type=SPEED_RPM, default=None,
-              help="Speed of rotor 1 [rpm] (default: operating.speed of CONFIG).")
-@click.option("--torque", type=TORQUE_N_M, default=None,
-              help="Mean pinion torque [N m] (default: operating.torque of CONFIG).")
-@click.option("--viscosity", type=VISCOSITY_CP, default=None,
-              help="Oil viscosity [cP] (default: lubricant.viscosity of CONFIG).")
+@with_options(operating_point_options)
 @click.option("--periods", type=count_option(1), default=None,
               help="Mesh periods simulated in all (default: solver transient + record).")
 @click.option("--record", type=count_option(1), default=None,
               help="Mesh periods recorded at the end of the run (default: half of --periods, "
                    "or solver.record_periods).")
-@click.option("--steps-per-period", "steps_per_period", type=count_option(8, 100_000),
-              default=None,
-              help="Time steps per mesh period (default: solver.steps_per_mesh_period).")
+@steps_per_period_option
 @click.option("-o", "--output", "output", type=click.Path(file_okay=False), default=None,
               help=f"Directory: the dataset as DIR/{SIMULATE_DATASET} and the figures "
                    f"DIR/{SIMULATE_STEM}_*.png/svg (default: none, nothing is written).")
@@ -226,14 +217,16 @@ def run(config: str, output: str | None, bifurcation_speeds: str, map_speeds: st
     model = _load(config)
     if axis is not None:
         check_sweep_size("--bifurcation-speeds", bifurcation_speeds, len(axis.values),
-                         model, steps_per_period=None, transient=300, record=200,
-                         lyapunov=True, store=False)
+                         model, steps_per_period=MAIN_JOB_OPTIONS["steps_per_period"],
+                         transient=MAIN_JOB_OPTIONS["transient"],
+                         record=MAIN_JOB_OPTIONS["record"],
+                         lyapunov=MAIN_JOB_OPTIONS["with_lyapunov"], store=False)
     with OutputDir(output) as out:
         summary = _main_job(config, model, out, bifurcation_speeds, as_json,
                             map_speeds=map_speeds, map_torques=map_torques)
     summary["wall_time_s"] = time.perf_counter() - started
     summary["warnings"] = current_warnings()
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2))
+    write_json(out / "summary.json", summary)
     first_rpm = summary["campbell"]["first_critical_speed_rpm"]
     _emit(summary, as_json, [
         f"{model.source}: {summary['check']['dofs']} DOFs",
@@ -265,11 +258,16 @@ def _main_job(config: str, model, out: Path, bifurcation_speeds: str,
     bode = model.bode()
     write_bode(bode, out)
     summary["bode"] = bode.summary
+    # A store of another sweep (the configuration, the grid or the code changed since) is
+    # not overwritten: it is renamed <store>.stale-N (said on stderr), the part computed again.
     if bifurcation_speeds:
-        summary["bifurcation"] = main_job_bifurcation(config, out / "bifurcation",
-                                                      bifurcation_speeds,
-                                                      progress=not as_json)
+        summary["bifurcation"] = rerun_if_stale(
+            lambda: main_job_bifurcation(config, out / "bifurcation", bifurcation_speeds,
+                                         progress=not as_json),
+            out / "bifurcation" / SWEEP_STORE, "the diagram")
     if map_speeds:
-        summary["operating_map"] = main_job_operating_map(
-            config, out / "operating_map", map_speeds, map_torques, progress=not as_json)
+        summary["operating_map"] = rerun_if_stale(
+            lambda: main_job_operating_map(config, out / "operating_map", map_speeds,
+                                           map_torques, progress=not as_json),
+            out / "operating_map" / MAP_STORE, "the map")
     return summary

@@ -14,7 +14,6 @@ is written.
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
@@ -24,22 +23,20 @@ import numpy as np
 
 from gearrotor import api
 from gearrotor.cli_common import (
+    MAIN_JOB_OPTIONS,
     UsageError,
     _emit,
     _handle_errors,
-    _json_safe,
-    _load,
     _run_options,
-    _sweep_errors,
     config_argument,
-    executor_options,
     main,
     save_figures,
     speed_axis,
+    start_sweep,
+    write_json,
 )
 
-__all__ = ["STORE_NAME", "operating_map", "parse_values", "run_operating_map",
-           "write_map_figures"]
+__all__ = ["STORE_NAME", "operating_map", "parse_values", "run_operating_map"]
 
 STORE_NAME = "operating_map.zarr"
 
@@ -58,20 +55,15 @@ def parse_values(text: str, *, option: str, unit: str) -> list[float]:
         raise UsageError(str(exc), key=option, value=text) from None
 
 
-def write_map_figures(result, out: Path) -> list[str]:
-    """The map's figures (.png and .svg) of an operating-map result; returns the paths."""
-    return save_figures(result, out)
-
-
 def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
                       viscosities: str | None, transient, record, steps_per_period, section,
                       with_lyapunov, output, as_json, resume, scheduler, workers, serial,
                       timeout, progress: bool = True) -> dict[str, Any]:
     """Run (or resume) the map and return its summary (also written to DIR/summary.json)."""
     started = time.perf_counter()
-    run = executor_options({"serial": serial, "scheduler": scheduler, "workers": workers,
-                            "timeout": timeout, "resume": resume})
-    model = _load(config_path)
+    model, run = start_sweep(config_path, output, {
+        "serial": serial, "scheduler": scheduler, "workers": workers, "timeout": timeout,
+        "resume": resume})
     speed = speed_axis(speeds)
     if torques is not None:  # checked here, for messages that name the options
         parse_values(torques, option="--torques", unit="N m")
@@ -83,9 +75,9 @@ def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
                                  steps_per_period=steps_per_period, section=section,
                                  lyapunov=with_lyapunov, store=out / STORE_NAME,
                                  progress=progress and not as_json, **run)
-    summary = result.summary | {"figures": write_map_figures(result, out)}
+    summary = result.summary | {"figures": save_figures(result, out)}
     summary["wall_time_s"] = time.perf_counter() - started
-    (out / "summary.json").write_text(json.dumps(_json_safe(summary), indent=2) + "\n")
+    write_json(out / "summary.json", summary)
     return summary
 
 
@@ -129,7 +121,6 @@ def summary_lines(summary: dict[str, Any]) -> list[str]:
               help="START:STOP:N or V1,V2,... in cP (default: lubricant.viscosity).")
 @_run_options(torque=False, viscosity=False, continuation=False)
 @_handle_errors
-@_sweep_errors
 def operating_map(config: str, speeds: str, torques: str | None, viscosities: str | None,
                   **options) -> None:
     """Operating-risk maps: each criterion's margin over speed x torque (x viscosity).
@@ -148,35 +139,20 @@ def redraw(ds, store: str, output: str) -> tuple[dict[str, Any], list[str]]:
     out = Path(output)
     out.mkdir(parents=True, exist_ok=True)
     result = api.store_result(ds, store)
-    summary = result.summary | {"wall_time_s": 0.0, "figures": write_map_figures(result, out)}
+    summary = result.summary | {"wall_time_s": 0.0, "figures": save_figures(result, out)}
     return summary, summary_lines(summary)[:-1] + summary["figures"]
 
 
 def main_job_operating_map(config_path: str, output: Path, speeds: str, torques: str, *,
                            viscosity_cP: float = 30.0, progress: bool = True) -> dict[str, Any]:
-    """The coarse operating map of the main job (`gearrotor run`), default run options.
+    """The coarse operating map of the main job (`gearrotor run`), with its options.
 
-    Local cluster (one worker per core), converged Lyapunov exponent; an existing store in
-    ``output`` is resumed.  A store of another map (configuration, grid or code changed)
-    is not overwritten: it is renamed ``operating_map.zarr.stale-N`` (said on stderr) and
-    the map computed again.
+    Local cluster (one worker per core), the options of :data:`MAIN_JOB_OPTIONS` (the
+    converged Lyapunov exponent); an existing store in ``output`` is resumed.  A store of
+    another map (configuration, grid or code changed) raises
+    :class:`gearrotor.StoreMismatchError` (`run` keeps it aside and calls again).
     """
-    def run() -> dict[str, Any]:
-        return run_operating_map(
-            config_path, speeds=speeds, torques=torques, viscosities=f"{viscosity_cP:g}",
-            transient=300, record=200, steps_per_period=None, section="mesh_period",
-            with_lyapunov=True, output=str(output), as_json=not progress,
-            resume=(Path(output) / STORE_NAME).exists(), scheduler=None, workers=None,
-            serial=False, timeout=10.0, progress=progress)
-
-    try:
-        return run()
-    except api.StoreMismatchError as err:
-        store = Path(output) / STORE_NAME
-        n = 1
-        while store.with_name(f"{STORE_NAME}.stale-{n}").exists():
-            n += 1
-        stale = store.rename(store.with_name(f"{STORE_NAME}.stale-{n}"))
-        click.echo(f"note: {store} cannot be resumed ({err.reason}); kept as {stale}, "
-                   "computing the map again", err=True)
-        return run()
+    return run_operating_map(
+        config_path, speeds=speeds, torques=torques, viscosities=f"{viscosity_cP:g}",
+        **MAIN_JOB_OPTIONS, output=str(output), as_json=not progress,
+        resume=(Path(output) / STORE_NAME).exists(), serial=False, progress=progress)
