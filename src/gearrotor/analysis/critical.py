@@ -69,13 +69,13 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from gearrotor.analysis import gear_sweep
-from gearrotor.analysis.gear_sweep import LABELS, GearSweepOptions
+from gearrotor.analysis.gear_sweep import LABELS, RUN_VARIABLES, GearSweepOptions
 from gearrotor.analysis.gear_sweep import code_version as gear_sweep_code_version
 from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError, options_code_version
 from gearrotor.io.config import Config, override
@@ -110,6 +110,11 @@ OUTCOMES = ("chaotic", "not_chaotic", "undetermined")
 _RANK = {"chaotic": 0, "undetermined": 1, "not_chaotic": 2}
 _SIDES = ("below", "above")
 _SCALES = ("log", "linear")
+#: The results of each run the search stores (``evaluated_<name>``, with the description
+#: of the gear-sweep point's variable, :data:`gearrotor.analysis.gear_sweep.RUN_VARIABLES`).
+_EVALUATED = {"evaluated_class": "classification",
+              "evaluated_lyapunov": "lyapunov_per_common_period",
+              "evaluated_zero_one_K": "zero_one_K"}
 _CLASS_OUTCOME = {"chaotic": "chaotic", "diverged": "chaotic", "periodic": "not_chaotic",
                   "quasi-periodic": "not_chaotic", "undetermined": "undetermined"}
 
@@ -452,12 +457,9 @@ def critical_schema(options: CriticalOptions) -> ResultSchema:
                        labels=OUTCOMES, description="outcome at the high end"),
         ResultVariable("evaluated_value", shape=(n,), dims=tried, unit=unit,
                        description=f"{options.parameter} of each run (NaN: unused)"),
-        ResultVariable("evaluated_class", shape=(n,), dims=tried, dtype="int8",
-                       labels=LABELS, description="classification of each run"),
-        ResultVariable("evaluated_lyapunov", shape=(n,), dims=tried, unit="1",
-                       description="largest Lyapunov exponent times T_c of each run"),
-        ResultVariable("evaluated_zero_one_K", shape=(n,), dims=tried, unit="1",
-                       description="0-1 test K of each run"),
+        *(replace(RUN_VARIABLES[run], name=name, shape=(n,), dims=tried,
+                  description=f"{RUN_VARIABLES[run].description}, each run")
+          for name, run in _EVALUATED.items()),
     ), state_size=0)
 
 
@@ -508,11 +510,11 @@ def critical_point(config: Config, coords: Mapping[str, float], initial_state: A
         "boundary_above": padded([OUTCOMES.index(c.above) for c in changes], -1, np.int8,
                                  n - 1),
         "evaluated_value": padded(search.values, np.nan, float),
-        "evaluated_class": padded([int(r["classification"]) for r in runs], -1, np.int8),
-        "evaluated_lyapunov": padded([float(r["lyapunov_per_common_period"]) for r in runs],
-                                     np.nan, float),
-        "evaluated_zero_one_K": padded([float(r["zero_one_K"]) for r in runs], np.nan, float),
     }
+    for name, run_name in _EVALUATED.items():
+        dtype = RUN_VARIABLES[run_name].dtype  # int8 (the class, -1 unused) or float64
+        result[name] = padded([r[run_name] for r in runs], -1 if dtype == "int8" else np.nan,
+                              dtype)
     return result, None
 
 

@@ -50,6 +50,7 @@ import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -71,7 +72,13 @@ from gearrotor.analysis.simulate import (
     result_dataset,
     run_problem,
 )
-from gearrotor.analysis.sweep import ResultSchema, ResultVariable, SweepError, options_code_version
+from gearrotor.analysis.sweep import (
+    ResultSchema,
+    ResultVariable,
+    SweepError,
+    options_code_version,
+    result_variables,
+)
 from gearrotor.gearmesh.force import CHANNEL_UNITS
 from gearrotor.integrate import SimulationError, prepare, static_equilibrium
 from gearrotor.integrate.engine import make_advance
@@ -84,6 +91,7 @@ __all__ = [
     "CHANNELS",
     "CODE_VERSION",
     "LABELS",
+    "RUN_VARIABLES",
     "GearSweepOptions",
     "channel_statistics",
     "channel_statistics_variables",
@@ -92,6 +100,7 @@ __all__ = [
     "gear_rotor_point",
     "gear_sweep_schema",
     "lyapunov_metric",
+    "lyapunov_values",
     "point_function",
     "section_length",
 ]
@@ -122,6 +131,38 @@ ALL_CHANNELS: dict[str, str] = CHANNELS | {
 _STATISTICS = ("min", "mean", "max")
 
 _METHODS = ("kernel", "reference")
+
+#: The scalar results of a point after its section samples and channel statistics, in
+#: the order of the schema, each declared once: the operating map stores some of them
+#: (:func:`gearrotor.analysis.operating_map.operating_map_schema`) and the critical
+#: search three of them per run (:func:`gearrotor.analysis.critical.critical_schema`).
+RUN_VARIABLES: Mapping[str, ResultVariable] = MappingProxyType({v.name: v for v in [
+    *result_variables([
+        ("contact_fraction", "float64", "1", "share of recorded steps in tooth contact"),
+        ("zero_one_K", "float64", "1", "0-1 test K, pinion y section"),
+        ("lyapunov_exponent", "float64", "1/s",
+         "largest Lyapunov exponent (two trajectories, run to its standard error)"),
+        ("lyapunov_standard_error", "float64", "1/s",
+         "batch-means standard error of lyapunov_exponent"),
+        ("lyapunov_per_common_period", "float64", "1", "largest Lyapunov exponent times T_c"),
+        ("lyapunov_intervals", "int32", "1",
+         "renormalisation intervals run by the Lyapunov estimate (-1: not run)"),
+        ("lyapunov_converged", "bool", "",
+         "the Lyapunov standard error met its tolerance before lyapunov_max_intervals"),
+    ]),
+    ResultVariable("classification", dtype="int8", labels=LABELS,
+                   description="class of the response"),
+    ResultVariable("reason", dtype="int8", labels=REASONS,
+                   description="the rule of the classifier that decided"),
+    *result_variables([
+        ("period", "int32", "1", "period in section samples (-1: not periodic, or periodic "
+                                 "with a period the record does not resolve)"),
+        ("record_common_periods", "float64", "1",
+         "length of the section record in common periods T_c"),
+        ("xu_extrapolated", "bool", "", "the entrainment velocity left the 40 m/s range of the "
+                                        "Xu et al. friction regression (mu_EHL extrapolated)"),
+    ]),
+]})
 
 
 @dataclass(frozen=True)
@@ -287,33 +328,7 @@ def gear_sweep_schema(config: Config, options: GearSweepOptions,
                        description=f"mesh deflection, {options.section} section"),
     ]
     variables += channel_statistics_variables("the record")
-    variables += [
-        ResultVariable("contact_fraction", unit="1",
-                       description="share of recorded steps in tooth contact"),
-        ResultVariable("zero_one_K", unit="1", description="0-1 test K, pinion y section"),
-        ResultVariable("lyapunov_exponent", unit="1/s",
-                       description="largest Lyapunov exponent (two trajectories)"),
-        ResultVariable("lyapunov_standard_error", unit="1/s",
-                       description="batch-means standard error of lyapunov_exponent"),
-        ResultVariable("lyapunov_per_common_period", unit="1",
-                       description="largest Lyapunov exponent times T_c"),
-        ResultVariable("lyapunov_intervals", dtype="int32", unit="1",
-                       description="renormalisation intervals run by the Lyapunov estimate"),
-        ResultVariable("lyapunov_converged", dtype="bool",
-                       description="the Lyapunov standard error met its tolerance"),
-        ResultVariable("classification", dtype="int8", labels=LABELS,
-                       description="class of the response"),
-        ResultVariable("reason", dtype="int8", labels=REASONS,
-                       description="the rule of the classifier that decided"),
-        ResultVariable("period", dtype="int32", unit="1",
-                       description="period in section samples (-1: not periodic, or periodic with "
-                                   "a period the record does not resolve)"),
-        ResultVariable("record_common_periods", unit="1",
-                       description="length of the section record in common periods T_c"),
-        ResultVariable("xu_extrapolated", dtype="bool",
-                       description="the entrainment velocity left the 40 m/s range of the "
-                                   "Xu et al. friction regression (mu_EHL extrapolated)"),
-    ]
+    variables += RUN_VARIABLES.values()
     return ResultSchema(tuple(variables), state_size=state_size)
 
 
@@ -423,14 +438,24 @@ def _lyapunov(gp: GearRotorProblem, prepared, state,
         metric=lyapunov_metric(problem))
 
 
+def lyapunov_values(lyap: ConvergedLyapunov | None) -> dict[str, Any]:
+    """``lyapunov_exponent``, ``_standard_error``, ``_intervals`` and ``_converged`` of
+    :data:`RUN_VARIABLES` from ``lyap`` (NaN, NaN, -1, False when None: not run)."""
+    if lyap is None:
+        return {"lyapunov_exponent": math.nan, "lyapunov_standard_error": math.nan,
+                "lyapunov_intervals": -1, "lyapunov_converged": False}
+    return {"lyapunov_exponent": lyap.exponent, "lyapunov_standard_error": lyap.standard_error,
+            "lyapunov_intervals": int(lyap.n_intervals),
+            "lyapunov_converged": bool(lyap.converged)}
+
+
 def _diverged(n: int, state_size: int) -> tuple[dict[str, Any], np.ndarray]:
     result: dict[str, Any] = {"poincare_pinion_y": np.full(n, np.nan),
                               "poincare_mesh_deflection": np.full(n, np.nan)}
     result |= channel_statistics(None)
+    result |= lyapunov_values(None)
     result |= {"contact_fraction": math.nan, "zero_one_K": math.nan,
-               "lyapunov_exponent": math.nan, "lyapunov_standard_error": math.nan,
-               "lyapunov_per_common_period": math.nan, "lyapunov_intervals": -1,
-               "lyapunov_converged": False,
+               "lyapunov_per_common_period": math.nan,
                "classification": LABELS.index("diverged"),
                "reason": REASONS.index("diverged"), "period": -1,
                "record_common_periods": math.nan, "xu_extrapolated": False}
@@ -519,14 +544,11 @@ def _gear_rotor_point(config: Config, initial_state: np.ndarray | None,
                                else lyap.standard_error,
                                common_period_duration=common_period,
                                tolerance=options.tolerance)
+    result |= lyapunov_values(lyap)
     result |= {
         "zero_one_K": math.nan if k_value is None else k_value,
-        "lyapunov_exponent": math.nan if lyap is None else lyap.exponent,
-        "lyapunov_standard_error": math.nan if lyap is None else lyap.standard_error,
         "lyapunov_per_common_period": math.nan if lyap is None
         else lyap.exponent * common_period,
-        "lyapunov_intervals": -1 if lyap is None else lyap.n_intervals,
-        "lyapunov_converged": False if lyap is None else lyap.converged,
         "classification": LABELS.index(verdict.label),
         "reason": REASONS.index(verdict.rule),
         "period": -1 if verdict.period is None else verdict.period,

@@ -53,17 +53,24 @@ from gearrotor.analysis.criteria_record import (
 )
 from gearrotor.analysis.gear_sweep import (
     LABELS,
+    RUN_VARIABLES,
     GearSweepOptions,
     _lyapunov,
     channel_statistics,
     channel_statistics_variables,
     classify_section,
+    lyapunov_values,
 )
 from gearrotor.analysis.simulate import (
     gear_rotor_problem,
     noting_xu_extrapolation,
 )
-from gearrotor.analysis.sweep import ResultSchema, ResultVariable, options_code_version
+from gearrotor.analysis.sweep import (
+    ResultSchema,
+    ResultVariable,
+    options_code_version,
+    result_variables,
+)
 from gearrotor.integrate import SimulationError, prepare
 from gearrotor.io.config import Config
 from gearrotor.system.model import GearRotorSystem, build_system
@@ -86,6 +93,11 @@ CODE_VERSION = "operating_map-2"
 
 #: The parts of a point's cost, in seconds, stored as ``time_<part>_s``.
 COST_PARTS = ("eigenproblem", "run", "lyapunov", "replay", "criteria")
+
+#: The results of the run a map point stores, as a gear-sweep point declares them
+#: (:data:`gearrotor.analysis.gear_sweep.RUN_VARIABLES`).
+_RUN_RESULTS = ("lyapunov_exponent", "lyapunov_standard_error", "lyapunov_converged",
+                "lyapunov_intervals", "classification", "xu_extrapolated")
 
 
 @dataclass(frozen=True)
@@ -193,40 +205,27 @@ def operating_map_schema(config: Config, system: GearRotorSystem | None = None) 
                        description="smallest margin of the criteria in the envelope"),
         ResultVariable("governing", dtype="int8", labels=envelope_criteria(),
                        description="criterion with the smallest margin"),
-        ResultVariable("iso_dynamic_factor", unit="1",
-                       description="ISO 6336-1 Method B K_v of the pair"),
-        ResultVariable("iso_resonance_speed", unit="rad/s",
-                       description="ISO 6336-1 resonance speed n_E1 (Eq. 6)"),
-        ResultVariable("iso_main_resonance_lower", unit="1",
-                       description="ISO 6336-1 N_S, lower limit of the main resonance range"),
     ]
+    variables += result_variables([
+        ("iso_dynamic_factor", "float64", "1", "ISO 6336-1 Method B K_v of the pair"),
+        ("iso_resonance_speed", "float64", "rad/s", "ISO 6336-1 resonance speed n_E1 (Eq. 6)"),
+        ("iso_main_resonance_lower", "float64", "1",
+         "ISO 6336-1 N_S, lower limit of the main resonance range"),
+    ])
     variables += channel_statistics_variables("the record from its second mesh period")
+    variables += result_variables([
+        ("film_ratio_share_below", "float64", "1",
+         "share of the steps in contact with the film ratio below rating.minimum_film_ratio"),
+        ("flash_temperature_iso_friction_max", "float64", "K",
+         "largest flash temperature with the ISO/TS 6336-20 mean friction coefficient"),
+    ])
     nodes = len(bearing_nodes(system))
     variables += [
-        ResultVariable("film_ratio_share_below", unit="1",
-                       description="share of the steps in contact with the film ratio below "
-                                   "rating.minimum_film_ratio"),
-        ResultVariable("flash_temperature_iso_friction_max", unit="K",
-                       description="largest flash temperature with the ISO/TS 6336-20 mean "
-                                   "friction coefficient"),
         ResultVariable("bearing_peak_to_peak", shape=(nodes, 2),
                        dims=("bearing_node", "direction"), unit="m",
                        description="max - min of the x and y displacement of each bearing node"),
-        ResultVariable("lyapunov_exponent", unit="1/s",
-                       description="largest Lyapunov exponent (converged)"),
-        ResultVariable("lyapunov_standard_error", unit="1/s",
-                       description="batch-means standard error of lyapunov_exponent"),
-        ResultVariable("lyapunov_converged", dtype="bool",
-                       description="the standard error reached its target before "
-                                   "lyapunov_max_intervals"),
-        ResultVariable("lyapunov_intervals", dtype="int32", unit="1",
-                       description="renormalisation intervals run (-1: not run)"),
-        ResultVariable("classification", dtype="int8", labels=LABELS,
-                       description="class of the response"),
-        ResultVariable("xu_extrapolated", dtype="bool",
-                       description="the entrainment velocity left the 40 m/s range of the "
-                                   "Xu et al. friction regression"),
     ]
+    variables += [RUN_VARIABLES[name] for name in _RUN_RESULTS]
     variables += [ResultVariable(f"time_{part}_s", unit="s",
                                  description=f"wall time of the point's {part}")
                   for part in COST_PARTS]
@@ -274,10 +273,8 @@ def _empty(system: GearRotorSystem) -> dict[str, Any]:
     result |= {"envelope_margin": math.nan, "governing": -1, "film_ratio_share_below": math.nan,
                "flash_temperature_iso_friction_max": math.nan,
                "bearing_peak_to_peak": np.full((len(bearing_nodes(system)), 2), math.nan),
-               "lyapunov_exponent": math.nan, "lyapunov_standard_error": math.nan,
-               "lyapunov_converged": False, "lyapunov_intervals": -1,
                "classification": LABELS.index("diverged")}
-    return result
+    return result | lyapunov_values(None)
 
 
 def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
@@ -351,9 +348,7 @@ def _point(config: Config, options: OperatingMapOptions) -> dict[str, Any]:
         flash_temperature_with_friction(gp, ds, mu_m)))
     result["bearing_peak_to_peak"] = np.array(
         [[float(np.ptp(ds[f"node{k}_{d}"].values)) for d in ("x", "y")] for k in nodes])
-    result |= {"lyapunov_exponent": exponent, "lyapunov_standard_error": error,
-               "lyapunov_converged": lyap is not None and bool(lyap.converged),
-               "lyapunov_intervals": -1 if lyap is None else int(lyap.n_intervals),
-               "classification": LABELS.index(verdict.label)}
+    result |= lyapunov_values(lyap)
+    result["classification"] = LABELS.index(verdict.label)
     lap("criteria")
     return result | {f"time_{p}_s": clock[p] for p in COST_PARTS}

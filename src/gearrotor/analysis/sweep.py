@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import asdict, dataclass, replace
 from typing import Any, Protocol
 
@@ -69,6 +69,7 @@ __all__ = [
     "options_code_version",
     "parse_axes",
     "parse_axis",
+    "result_variables",
     "sweep_axis",
 ]
 
@@ -82,6 +83,19 @@ class PointFunction(Protocol):
 
     def __call__(self, config: Config, coords: Mapping[str, float],
                  initial_state: np.ndarray | None) -> tuple[Mapping[str, Any], Any]: ...
+
+
+def result_variables(rows: Iterable[tuple[str, str, str, str]], **common: Any
+                     ) -> list[ResultVariable]:
+    """One :class:`ResultVariable` per row ``(name, dtype, unit, description)`` of a table,
+    each with the keyword arguments ``common`` (e.g. ``shape`` and ``dims``).
+
+    >>> [(v.name, v.dtype, v.unit) for v in result_variables(
+    ...     [("runs", "int32", "1", "runs made"), ("safe", "bool", "", "no run chaotic")])]
+    [('runs', 'int32', '1'), ('safe', 'bool', '')]
+    """
+    return [ResultVariable(name, dtype=dtype, unit=unit, description=description, **common)
+            for name, dtype, unit, description in rows]
 
 
 def options_code_version(version: str, options, *, leave_out: tuple[str, ...] = ()) -> str:
