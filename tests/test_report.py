@@ -323,15 +323,87 @@ def test_bad_options_exit_2_and_write_nothing(tmp_path, options, starts):
 
 
 def test_paper_load_sharing_configuration(tmp_path):
-    """The friction comparison's second case differs from the example by the load sharing."""
-    from gearrotor.io.config import load_config
-    from gearrotor.report.runner import paper_load_sharing_config
+    """The friction comparison's second case differs from the example by the load sharing,
+    and the model the report runs it on is the same sweep as the written file (the store's
+    identity drops the leading comment, which names the file)."""
+    import gearrotor as gr
+    from gearrotor.io.config import config_to_toml_text, load_config
+    from gearrotor.io.store import _canonical_config
+    from gearrotor.report.steps import paper_load_sharing_config
 
     path = paper_load_sharing_config(EXAMPLE, tmp_path)
     written, original = load_config(path), load_config(EXAMPLE)
     assert written.tribology.load_sharing == "paper"
     assert original.tribology.load_sharing == "continuous"
     assert written.gear == original.gear and written.operating == original.operating
+    model = gr.load(EXAMPLE).with_values(**{"tribology.load_sharing": "paper"})
+    assert _canonical_config(config_to_toml_text(model.config)) == _canonical_config(
+        config_to_toml_text(written))
+
+
+class _Drawn:
+    """A result whose figures() counts its calls (one line on a figure of its data)."""
+
+    def __init__(self, ds):
+        self.ds, self.calls = ds, 0
+
+    def figures(self):
+        from matplotlib.figure import Figure
+
+        self.calls += 1
+        fig = Figure(figsize=(2, 1.5))
+        fig.subplots().plot(self.ds["y"].values)
+        return {"line": fig, "other": Figure(figsize=(1, 1))}
+
+
+def test_figures_are_drawn_again_only_when_their_data_changed(tmp_path):
+    """write_figures draws a figure on the first call, not on a second one with the same
+    data, again when a value of its dataset changes, when its file is gone or when the
+    resolution or the formats change; the drawing function runs once per result."""
+    import xarray as xr
+
+    from gearrotor.report.figures import MANIFEST, FigureSource, write_figures
+
+    ds = xr.Dataset({"y": ("x", [1.0, 2.0, 3.0])})
+    result = _Drawn(ds)
+    sources = {"a": FigureSource(result, "line", (ds,)), "b": FigureSource(result, "other", ())}
+    pngs, drawn, _ = write_figures(sources, tmp_path, dpi=100)
+    assert drawn == ["a", "b"] and result.calls == 1
+    assert pngs["a"].read_bytes().startswith(b"\x89PNG") and not (tmp_path / "a.svg").exists()
+    assert set(json.loads((tmp_path / MANIFEST).read_text())) == {"a", "b"}
+    assert write_figures(sources, tmp_path, dpi=100)[1] == []
+    changed = ds.copy(deep=True)
+    changed["y"].values[1] = 2.5
+    sources["a"] = FigureSource(result, "line", (changed,))
+    assert write_figures(sources, tmp_path, dpi=100)[1] == ["a"]
+    (tmp_path / "b.png").unlink()
+    assert write_figures(sources, tmp_path, dpi=100)[1] == ["b"]
+    assert write_figures(sources, tmp_path, dpi=120)[1] == ["a", "b"]
+    assert write_figures(sources, tmp_path, dpi=120, svg=True)[1] == ["a", "b"]
+    assert (tmp_path / "a.svg").exists()
+
+
+def test_a_complete_store_is_read_without_the_cluster(tmp_path):
+    """A step whose stores are all complete runs in this process (no cluster started); an
+    incomplete or missing store asks for the cluster."""
+    import gearrotor as gr
+    from gearrotor.report.runner import ReproduceOptions
+    from gearrotor.report.steps import StepContext, diagram
+
+    model = gr.load(EXAMPLE)
+    asked = []
+    options = ReproduceOptions(diagram_speeds="6000:6000:1")
+
+    def cluster():
+        asked.append(1)
+        return "serial"  # the points of this test run here all the same
+
+    ctx = StepContext(model, tmp_path, options, cluster=cluster)
+    first = diagram("base")(ctx)
+    assert asked == [1] and first.calls[0]["points_computed"] == 1
+    again = diagram("base")(ctx)
+    assert asked == [1] and again.calls[0]["points_computed"] == 0
+    assert again.data == first.data
 
 
 def _check_report(out: Path, summary: dict) -> None:
@@ -361,21 +433,40 @@ def _reproduce(out: Path, *options: str) -> dict:
 def test_reproduce_one_diagram_point_end_to_end(tmp_path):
     """The command on a reduced grid (Fig. 6 only, one speed: the Bode and one bifurcation
     point): the same properties as the --quick test below; the second run computes no
-    sweep point (its summary counts 0) and keeps the verdicts."""
+    sweep point (its summary counts 0), starts no cluster, draws no figure (the files are
+    those of the first run) and keeps the verdicts; a serial run gives the same report."""
     out = tmp_path / "rep"
     options = ("--only", "fig6", "--diagram-speeds", "6000:6000:1")
     first = _reproduce(out, *options)
     _check_report(out, first)
-    assert first["points_computed"] == 1
+    assert first["points_computed"] == 1 and first["cluster_started"]
     computed = {c["step"]: c["points_computed"] for c in first["commands"]}
     assert computed == {"fig4_bode": 0, "bifurcation_base": 1}
+    drawn = {s["key"]: s["figures_drawn"] for s in first["steps"]}
+    assert drawn == {"fig4": ["fig4"], "bifurcation_base": ["bifurcation_base",
+                                                            "response_base"]}
+    assert first["figures_drawn"] == 3
+    assert sorted(p.name for p in (out / "figures").glob("*.png")) == [
+        "bifurcation_base.png", "fig4.png", "response_base.png"]
+    assert not list((out / "figures").glob("*.svg")) and not list(out.rglob("*.svg"))
     assert first["section_verdicts"]["Fig. 2"] == v.NOT_COMPARABLE  # not computed
     html = (out / "report.html").read_text()
     assert "not computed" in html and "λ from" in html
+    stamps = {p.name: p.stat().st_mtime_ns for p in (out / "figures").glob("*.png")}
     second = _reproduce(out, *options)
-    assert second["points_computed"] == 0
+    assert second["points_computed"] == 0 and second["figures_drawn"] == 0
+    assert not second["cluster_started"]
+    assert {p.name: p.stat().st_mtime_ns for p in (out / "figures").glob("*.png")} == stamps
     assert second["section_verdicts"] == first["section_verdicts"]
     assert [s["step"] for s in second["steps"]] == [s["step"] for s in first["steps"]]
+    serial = _reproduce(tmp_path / "serial", *options, "--serial")
+    assert serial["verdicts"] == first["verdicts"] and not serial["cluster_started"]
+
+    def sections(path):
+        text = (path / "report.md").read_text()  # the sections, not the command line
+        return text[text.index("\n## "):text.index("## Provenance")]
+
+    assert sections(tmp_path / "serial") == sections(out)
 
 
 @pytest.mark.slow
@@ -392,6 +483,7 @@ def test_reproduce_quick_end_to_end(tmp_path):
     assert summary["points_computed"] > 0
     second = _reproduce(out, "--quick")
     assert second["section_verdicts"] == summary["section_verdicts"]
-    assert second["points_computed"] == 0
+    assert second["points_computed"] == 0 and second["figures_drawn"] == 0
+    assert not second["cluster_started"]
     sweeps = [c for c in second["commands"] if "--resume" in c["command"]]
     assert len(sweeps) == 8 and not any(c["points_computed"] for c in sweeps)

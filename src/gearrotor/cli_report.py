@@ -60,10 +60,16 @@ def _check_grid(text: str, option: str, *, at_least: int = 1) -> None:
               help="START:STOP:N rpm of the friction comparison "
                    "(default: 1000:20000:20, --quick 1000:20000:11).")
 @click.option("--workers", type=Number(low=1, high=1024, integer=True), default=None,
-              help="Local Dask workers of the sweeps (default: one per core).")
+              help="Workers of the one local Dask cluster every sweep runs on, the sweeps "
+                   "at once (default: one per core).")
 @click.option("--serial", is_flag=True,
-              help="Run every sweep in its command's process, without Dask (default with "
-                   "--quick).")
+              help="No cluster: the steps one after the other in this process, with "
+                   "progress bars (default: off).")
+@click.option("--dpi", type=Number(low=1, integer=True), default=150, show_default=True,
+              help="Resolution of the report's PNG figures (50-600).")
+@click.option("--svg", is_flag=True,
+              help="Also write each figure of the report as DIR/figures/NAME.svg (default: "
+                   "PNG only).")
 @click.option("--validation-md", "validation_md", type=click.Path(dir_okay=False),
               default=None, help="Replace the part of this Markdown file between the "
                                  "'sect4' markers with the report's table (default: none, "
@@ -75,8 +81,8 @@ def _check_grid(text: str, option: str, *, at_least: int = 1) -> None:
 @_handle_errors
 def reproduce(config: str, output: str, quick: bool, diagram_speeds: str | None,
               map_speeds: str | None, friction_speeds: str | None, workers: int | None,
-              serial: bool, validation_md: str | None, only: str | None,
-              as_json: bool) -> None:
+              serial: bool, dpi: int, svg: bool, validation_md: str | None,
+              only: str | None, as_json: bool) -> None:
     """Every figure of the paper the model can make, beside the paper's statement and a verdict.
 
     Runs the mesh (Fig. 2), Bode (Fig. 4b), influence signs (Fig. 5), bifurcation
@@ -106,18 +112,19 @@ def reproduce(config: str, output: str, quick: bool, diagram_speeds: str | None,
     command = "gearrotor " + " ".join(shlex.quote(a) for a in sys.argv[1:]) \
         if Path(sys.argv[0]).name in ("gearrotor", "__main__.py") else \
         "gearrotor reproduce " + shlex.quote(config) + " -o " + shlex.quote(output)
-    show = sys.stderr.isatty() and not as_json  # nothing on the terminal under --json
+    show = sys.stderr.isatty() and not as_json  # no bar on a pipe, nor under --json
     try:
         summary = model.reproduce(out, quick=quick, workers=workers,
-                                  serial=serial or (quick and workers is None), command=command,
+                                  serial=serial, dpi=dpi, svg=svg, command=command,
                                   progress=None if as_json else (
                                       lambda line: click.echo(line, err=True)),
                                   show_command_progress=show, validation_md=validation_md,
                                   only=only, **grids).summary
-    except InputError as exc:
-        if exc.key != "only":
+    except InputError as exc:  # the API's names of the options: only, dpi
+        if exc.key not in ("only", "dpi"):
             raise
-        raise UsageError(f"--{exc}", key="--only", value=only) from None
+        raise UsageError(f"--{exc}", key=f"--{exc.key}",
+                         value=only if exc.key == "only" else str(dpi)) from None
     counts = summary["counts"]
     lines = [f"{counts['agrees']} agree, {counts['disagrees']} disagree, "
              f"{counts['not comparable']} not comparable ({summary['wall_time_s']:.0f} s, "

@@ -215,49 +215,62 @@ def runup_rates(model, rates: Sequence[Any], *, start: Any = None, stop: Any = N
 def reproduce(model, output: str | Path, *, quick: bool = False,
               diagram_speeds: str | None = None, map_speeds: str | None = None,
               friction_speeds: str | None = None, workers: int | None = None,
-              serial: bool | None = None, validation_md: str | Path | None = None,
+              serial: bool = False, validation_md: str | Path | None = None,
               command: str | None = None, progress: Callable[[str], None] | None = None,
-              show_command_progress: bool = False, only: str | Sequence[str] | None = None
-              ) -> Result:
+              show_command_progress: bool = False, only: str | Sequence[str] | None = None,
+              dpi: int = 150, svg: bool = False) -> Result:
     """Every figure of the paper the model can make, with a verdict (``gearrotor reproduce``).
 
-    Runs the analyses of :mod:`gearrotor.report` on the model's configuration file (each
-    by its command, resumed in ``output/data``) and writes ``output/report.html`` and
-    ``output/report.md``.
+    Runs the analyses of :mod:`gearrotor.report` on the model (each through its method of
+    the model, the sweeps resumed in ``output/data``) and writes ``output/report.html``
+    and ``output/report.md``.
 
     Parameters
     ----------
     output : str or Path
         The report's directory.
     quick : bool
-        Coarser grids (about 2 minutes on an idle 2-core machine).
+        Coarser grids (docs/reproduce.md gives the measured wall times).
     diagram_speeds, map_speeds, friction_speeds : str, optional
         ``"START:STOP:N"`` rpm of the bifurcation diagrams, the critical maps and
         sensitivity, the friction comparison (defaults: the preset's).
     workers : int, optional
-        Local Dask workers of the sweeps; ``serial``: run them without Dask (default with
-        ``quick``).
+        Workers of the one local Dask cluster all the sweeps run on, at once (default:
+        one per core); ``serial``: no cluster, the steps one after the other in this
+        process.
     validation_md : str or Path, optional
         A Markdown file whose ``sect4`` part is replaced by the report's table.
     command : str, optional
         The command line for the provenance (default: this call).
     progress : callable, optional
-        Receives one line per step.
+        Receives one line when each step starts and ends.
+    show_command_progress : bool
+        Let the sweeps draw their progress bars on stderr (with ``serial`` only).
     only : str or sequence of str, optional
         The sections to compute (``"fig2,fig6"`` or a list; names of
         ``gearrotor.report.runner.SECTION_STEPS``: fig2, fig4-fig14, friction); the others
         are reported "not computed".  Default: all.
+    dpi : int
+        Resolution of the report's PNG figures [dots per inch], 50-600.
+    svg : bool
+        Also write each figure of the report as ``output/figures/<name>.svg``.
 
     Returns
     -------
     Result
         ``counts`` of the verdicts, ``section_verdicts``, ``report_html``, ``report_md``,
-        ``wall_time_s``; no dataset variables, no figure (they are in the report).
+        ``wall_time_s``, ``steps`` and ``commands`` (their times), ``points_computed``,
+        ``figures_drawn``; no dataset variables, no figure (they are in the report).
     """
     import xarray as xr
 
     from gearrotor.report import write_report
-    from gearrotor.report.runner import PRESETS, SECTION_STEPS, ReproduceError, ReproduceOptions
+    from gearrotor.report.runner import (
+        PRESETS,
+        SECTION_STEPS,
+        ReproduceError,
+        ReproduceOptions,
+    )
 
     if getattr(model, "overrides", None):
         raise InputError("reproduce runs the configuration file as written: load it without "
@@ -266,8 +279,6 @@ def reproduce(model, output: str | Path, *, quick: bool = False,
     grids = {"diagram_speeds": diagram_speeds or preset["diagram_speeds"],
              "map_speeds": map_speeds or preset["map_speeds"],
              "friction_speeds": friction_speeds or preset["friction_speeds"]}
-    if serial is None:
-        serial = quick and workers is None
     sections = None
     if only is not None:
         names = only.split(",") if isinstance(only, str) else list(only)
@@ -278,18 +289,64 @@ def reproduce(model, output: str | Path, *, quick: bool = False,
     try:
         options = ReproduceOptions(preset="quick" if quick else "full",
                                    variations=preset["variations"], workers=workers,
-                                   serial=serial, only=sections, **grids)
+                                   serial=serial, only=sections, dpi=dpi, svg=svg, **grids)
     except ValueError as err:
-        raise InputError(str(err), key="workers", value=workers) from None
+        key = "dpi" if "dpi" in str(err) else "workers"
+        raise InputError(str(err), key=key, value=dpi if key == "dpi" else workers) from None
     if command is None:
         command = f"gearrotor reproduce {model.source} -o {output}"
+    cluster = None if serial else _OnDemandCluster(workers)
+    cpu = _cpu_seconds()
     try:
-        summary = write_report(model.source, Path(output), options, command=command,
-                               progress=progress, show_command_progress=show_command_progress,
+        summary = write_report(model, Path(output), options, command=command, cluster=cluster,
+                               progress=progress, show_progress=show_command_progress,
                                validation_md=validation_md)
     except ReproduceError as exc:
         raise AnalysisError(str(exc)) from None
+    finally:
+        if cluster is not None:
+            cluster.close()
+    summary["cluster_started"] = cluster is not None and cluster.started
+    summary["cpu_time_s"] = {k: v - cpu[k] for k, v in _cpu_seconds().items()}
     return Result("reproduce", xr.Dataset(), summary)
+
+
+class _OnDemandCluster:
+    """The local Dask cluster of a report, started by the first sweep with points to
+    compute (a second run into the same directory, whose stores are complete, starts none);
+    calling it returns the scheduler address."""
+
+    def __init__(self, workers: int | None) -> None:
+        import threading
+
+        self.workers, self.cluster, self.lock = workers, None, threading.Lock()
+
+    @property
+    def started(self) -> bool:
+        return self.cluster is not None
+
+    def __call__(self) -> str:
+        from gearrotor.parallel.executor import local_cluster
+
+        with self.lock:  # the sweep steps ask from their threads
+            if self.cluster is None:
+                self.cluster = local_cluster(self.workers)
+            return self.cluster.scheduler_address
+
+    def close(self) -> None:
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def _cpu_seconds() -> dict[str, float]:
+    """CPU time [s] (user + system) of this process and of its ended children (the cluster's
+    workers, once it is closed)."""
+    import resource
+
+    own, children = (resource.getrusage(who) for who in (resource.RUSAGE_SELF,
+                                                         resource.RUSAGE_CHILDREN))
+    return {"this_process": own.ru_utime + own.ru_stime,
+            "workers": children.ru_utime + children.ru_stime}
 
 
 def reproduce_presets() -> dict[str, dict[str, str]]:

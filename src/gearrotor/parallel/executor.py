@@ -56,7 +56,7 @@ from gearrotor.io.store import SweepStore, open_store
 from gearrotor.io.units import ConfigError
 
 __all__ = ["PointFailure", "PointOutcome", "SweepPointError", "SweepRun", "compute_point",
-           "run_sweep"]
+           "local_cluster", "run_sweep"]
 
 # Set in every worker process before it starts (BLAS pools would fight over the cores).
 SINGLE_THREADED = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -318,6 +318,13 @@ def _local_cluster(n_workers: int):
         return LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                             host="127.0.0.1", dashboard_address=None, env=SINGLE_THREADED,
                             scheduler_kwargs=LOCAL_SCHEDULER, silence_logs=logging.ERROR)
+
+
+def local_cluster(workers: int | None = None):
+    """A local cluster as :func:`run_sweep` starts one (single-threaded, quiet worker
+    processes; default: one per core), for several sweeps to share: give its
+    ``scheduler_address`` as their ``executor``.  Use it as a context manager."""
+    return _local_cluster(workers or _available_cores())
 
 
 def _client(cluster):

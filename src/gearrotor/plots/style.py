@@ -97,7 +97,8 @@ def new_figure(width: float = 3.5, height: float = 2.6, **subplots: object) -> F
     return fig
 
 
-def save_figure(fig: Figure, path_without_suffix: str | Path) -> tuple[Path, Path]:
+def save_figure(fig: Figure, path_without_suffix: str | Path, *, dpi: float | None = None,
+                formats: tuple[str, ...] = ("png", "svg")) -> tuple[Path, ...]:
     """Write ``fig`` as ``<path>.png`` (300 dpi) and ``<path>.svg``.
 
     Parent folders are created. The SVG carries no date, so rewriting an
@@ -109,11 +110,16 @@ def save_figure(fig: Figure, path_without_suffix: str | Path) -> tuple[Path, Pat
         The figure.
     path_without_suffix : str or Path
         Target path without a suffix, e.g. ``out/figures/campbell``.
+    dpi : float, optional
+        Resolution of the PNG [dots per inch] (default: the style's 300; the report
+        embeds its figures at a lower one).
+    formats : tuple of {"png", "svg"}
+        The files written, in this order (default: both).
 
     Returns
     -------
     tuple of Path
-        The PNG and the SVG paths.
+        The paths written, one per format (the PNG and the SVG by default).
 
     Raises
     ------
@@ -126,10 +132,17 @@ def save_figure(fig: Figure, path_without_suffix: str | Path) -> tuple[Path, Pat
             f"save_figure writes both .png and .svg: give the path without a suffix, "
             f"got {str(base)!r} (use {str(base.with_suffix(''))!r})"
         )
+    unknown = [f for f in formats if f not in _METADATA]
+    if unknown or not formats:
+        raise ValueError(f"formats must be among {', '.join(_METADATA)}, got {formats!r}")
     base.parent.mkdir(parents=True, exist_ok=True)
-    png = base.with_name(base.name + ".png")
-    svg = base.with_name(base.name + ".svg")
+    paths = tuple(base.with_name(f"{base.name}.{kind}") for kind in formats)
     with paper_style():
-        fig.savefig(png, format="png", metadata={"Software": None})
-        fig.savefig(svg, format="svg", metadata={"Date": None})
-    return png, svg
+        for kind, path in zip(formats, paths, strict=True):
+            fig.savefig(path, format=kind, metadata=_METADATA[kind],
+                        **({"dpi": dpi} if dpi is not None and kind == "png" else {}))
+    return paths
+
+
+#: Metadata that would make a rewritten, unchanged figure differ (software version, date).
+_METADATA: dict[str, dict[str, None]] = {"png": {"Software": None}, "svg": {"Date": None}}

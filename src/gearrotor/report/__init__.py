@@ -1,6 +1,9 @@
 """The paper reproduced as one report: `gearrotor reproduce CONFIG -o DIR [--quick]`.
 
-- :mod:`~gearrotor.report.runner` runs (or resumes) every analysis by its command;
+- :mod:`~gearrotor.report.steps` holds the analyses, each a call of the model's API;
+- :mod:`~gearrotor.report.runner` runs (or resumes) them, in order or at once on a cluster;
+- :mod:`~gearrotor.report.figures` writes the figures the report shows (only those whose
+  data changed);
 - :mod:`~gearrotor.report.influence` measures the signs of the paper's Fig. 5;
 - :mod:`~gearrotor.report.verdicts` holds the verdict rules (pure functions);
 - :mod:`~gearrotor.report.sections` states each claim and applies the rules;
@@ -12,7 +15,6 @@
 from __future__ import annotations
 
 import os
-import shutil
 import time
 from collections.abc import Callable
 from dataclasses import asdict
@@ -22,27 +24,31 @@ from typing import Any
 __all__ = ["write_report"]
 
 
-def write_report(config_path: str | Path, directory: str | Path, options, *, command: str,
+def write_report(model, directory: str | Path, options, *, command: str,
+                 cluster: Callable[[], str] | None = None,
                  progress: Callable[[str], None] | None = None,
-                 show_command_progress: bool = False,
+                 show_progress: bool = False,
                  validation_md: str | Path | None = None) -> dict[str, Any]:
     """Run the analyses, then write ``DIR/report.html`` and ``DIR/report.md``.
 
     Parameters
     ----------
-    config_path : str or Path
-        The configuration file.
+    model : gearrotor.Model
+        The model of the configuration file, as read (no overrides).
     directory : str or Path
-        Output directory (created); the analyses' data go to ``DIR/data/<preset>``,
-        the figures of report.md to ``DIR/figures``.
+        Output directory (created); the analyses' stores go to ``DIR/data/<preset>``,
+        the figures (embedded in report.html, linked from report.md) to ``DIR/figures``.
     options : ReproduceOptions
-        Grids and executor.
+        Grids, sections, figure resolution.
     command : str
         The command line, for the provenance.
+    cluster : callable, optional
+        Returns the address of the Dask scheduler the sweeps run on, starting it on the
+        first call (:func:`gearrotor.report.runner.run_analyses`); None: in this process.
     progress : callable, optional
-        Receives one line per step.
-    show_command_progress : bool, optional
-        Let the commands draw their progress bars on stderr.
+        Receives one line when each step starts and ends.
+    show_progress : bool, optional
+        Let the sweeps draw their progress bars on stderr (serial only).
     validation_md : str or Path, optional
         A Markdown file whose ``sect4`` part is replaced by the report's table.
 
@@ -50,10 +56,12 @@ def write_report(config_path: str | Path, directory: str | Path, options, *, com
     -------
     dict
         ``verdicts`` (figure, statement, verdict), ``section_verdicts``, ``counts``,
-        ``wall_time_s``, ``steps`` (label, wall time), ``commands`` (line, wall time,
-        sweep points computed), ``points_computed`` (their sum: 0 when every store was
-        complete and only read), the load average at the start and the end, and the
-        paths written.
+        ``wall_time_s``, ``steps`` (per step: key, label, start and wall time, sweep
+        points computed, figures drawn and their time), ``commands`` (the equivalent
+        command line of each call, its wall time and sweep points), ``points_computed``
+        (their sum: 0 when every store was complete and only read), ``figures_drawn``
+        (0 when every figure's data was unchanged), the load average at the start and
+        the end, and the paths written.
     """
     from gearrotor.report.render import (
         provenance,
@@ -69,23 +77,16 @@ def write_report(config_path: str | Path, directory: str | Path, options, *, com
     started = time.perf_counter()
     load_before = os.getloadavg()
     # the configuration text, version and commit as they are when the analyses start
-    prov = provenance(config_path, command=command, wall_time_s=0.0, options=asdict(options),
+    prov = provenance(model.source, command=command, wall_time_s=0.0, options=asdict(options),
                       load_before=load_before)
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
-    results = run_analyses(config_path, out, options, progress=progress,
-                           show_command_progress=show_command_progress)
-    sections = build_sections(results.data, results.figures)
+    results = run_analyses(model, out, options, cluster=cluster, progress=progress,
+                           show_progress=show_progress)
+    sections = build_sections(results.data)
     tables = sect4_tables(results.data)
-    figures_dir = out / "figures"
-    figures_dir.mkdir(exist_ok=True)
-    pngs, relative = {}, {}
-    for key, paths in results.figures.items():
-        if paths and Path(paths[0]).exists():
-            target = figures_dir / f"{key}.png"
-            shutil.copyfile(paths[0], target)
-            pngs[key] = target
-            relative[key] = f"figures/{key}.png"
+    pngs = results.figures
+    relative = {key: f"figures/{path.name}" for key, path in pngs.items()}
     prov["wall_time_s"] = time.perf_counter() - started
     prov["load_after"] = list(os.getloadavg())
     prov["commands"] = results.commands
@@ -108,6 +109,7 @@ def write_report(config_path: str | Path, directory: str | Path, options, *, com
         "steps": results.steps,
         "commands": results.commands,
         "points_computed": sum(c["points_computed"] for c in results.commands),
+        "figures_drawn": sum(len(s["figures_drawn"]) for s in results.steps),
         "load_average": {"start": prov["load_before"], "end": prov["load_after"]},
         **written,
     }

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from gearrotor.report.formatting import class_counts, g, intervals, tally, value_range
-from gearrotor.report.runner import DIAGRAM_CASES
+from gearrotor.report.steps import DIAGRAM_CASES
 
 __all__ = ["Table", "sect4_tables"]
 
@@ -44,7 +44,7 @@ def _pm(values: Sequence[float | None], errors: Sequence[float | None], pick) ->
 
 def _diagrams(data: Mapping[str, Any]) -> Table | None:
     rows = []
-    for key, label, _ in DIAGRAM_CASES:
+    for key, label, *_ in DIAGRAM_CASES:
         s = data.get(f"bifurcation_{key}")
         if s is None:
             continue
