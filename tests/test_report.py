@@ -301,7 +301,7 @@ def test_fig5_signs_of_the_composed_mesh_model():
     assert links[("mesh_force", "tooth_force", "deflection")].sign == 1
     # the viscosity does not enter the deflection-only perturbation: viscosity unmoved
     still = influence_signs(config, links=(InfluenceLink(
-        "viscosity", "film_thickness", 1, "deflection", "test"),))
+        "viscosity", "film_thickness", 1, "deflection", source="test"),))
     assert still[0].sign == 0
     with pytest.raises(ValueError, match="relative_step"):
         influence_signs(config, relative_step=0.5)

@@ -29,7 +29,7 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -41,15 +41,16 @@ class InfluenceLink:
     """One arrow of Fig. 5: cause → effect, the expected sign and where it comes from.
 
     ``perturb`` is the model input moved to measure it: ``"speed"``, ``"viscosity"``
-    or ``"deflection"``; ``cause`` and ``effect`` are mesh channels (or ``"speed"`` /
-    ``"viscosity"`` for the inputs themselves).
+    (the default: most links of the chain follow a change of the film) or
+    ``"deflection"``; ``cause`` and ``effect`` are mesh channels (or ``"speed"`` /
+    ``"viscosity"`` for the inputs themselves); ``expected`` is +1 unless given.
     """
 
     cause: str
     effect: str
-    expected: int
-    perturb: str
-    source: str
+    expected: int = +1
+    perturb: str = "viscosity"
+    source: str = field(kw_only=True)
 
     def __post_init__(self) -> None:
         if self.expected not in (-1, 1):
@@ -61,32 +62,30 @@ class InfluenceLink:
 
 #: The links checked, in the order of the chain.
 INFLUENCE_LINKS: tuple[InfluenceLink, ...] = (
-    InfluenceLink("speed", "film_thickness", +1, "speed",
-                  "Sect. 4.1 and Eq. 13: h_min rises with the entrainment speed"),
-    InfluenceLink("viscosity", "film_thickness", +1, "viscosity",
-                  "Sect. 4.2 and Eq. 13: h_min rises with the viscosity"),
-    InfluenceLink("film_thickness", "friction_coefficient", -1, "viscosity",
-                  "Sect. 4: negative correlation of μ and the film thickness"),
+    InfluenceLink("speed", "film_thickness", perturb="speed",
+                  source="Sect. 4.1 and Eq. 13: h_min rises with the entrainment speed"),
+    InfluenceLink("viscosity", "film_thickness",
+                  source="Sect. 4.2 and Eq. 13: h_min rises with the viscosity"),
+    InfluenceLink("film_thickness", "friction_coefficient", -1,
+                  source="Sect. 4: negative correlation of μ and the film thickness"),
     InfluenceLink("film_thickness", "friction_coefficient", -1, "speed",
-                  "Sect. 4: negative correlation of μ and the film thickness"),
-    InfluenceLink("friction_coefficient", "friction_force", +1, "viscosity",
-                  "Eq. 16: F_f = μ P"),
-    InfluenceLink("friction_coefficient", "flash_temperature", +1, "viscosity",
-                  "Sect. 4: flash temperature positively correlated with μ (Eq. 18)"),
-    InfluenceLink("tooth_force", "flash_temperature", +1, "deflection",
-                  "Sect. 4: flash temperature positively correlated with P (Eq. 18)"),
-    InfluenceLink("flash_temperature", "thermal_thickening", +1, "viscosity",
-                  "Sect. 4: thermal stress positively correlated with ΔT_fl (Eq. 19)"),
-    InfluenceLink("thermal_thickening", "thermal_force", +1, "viscosity",
-                  "Eq. 21: F_T = k e_T"),
-    InfluenceLink("thermal_thickening", "effective_half_backlash", -1, "viscosity",
-                  "MODEL §12: b_eff = b_n − e_T"),
-    InfluenceLink("thermal_thickening", "stiffness", -1, "viscosity",
-                  "Eqs. 8 and 22: k_T = F_m/e_T in series with k_m"),
-    InfluenceLink("thermal_force", "tooth_force", +1, "viscosity",
-                  "Sect. 4: P positively correlated with the thermal stress (Eq. 23)"),
-    InfluenceLink("mesh_force", "tooth_force", +1, "deflection",
-                  "Sect. 4: P positively correlated with the meshing force (Eq. 23)"),
+                  source="Sect. 4: negative correlation of μ and the film thickness"),
+    InfluenceLink("friction_coefficient", "friction_force", source="Eq. 16: F_f = μ P"),
+    InfluenceLink("friction_coefficient", "flash_temperature",
+                  source="Sect. 4: flash temperature positively correlated with μ (Eq. 18)"),
+    InfluenceLink("tooth_force", "flash_temperature", perturb="deflection",
+                  source="Sect. 4: flash temperature positively correlated with P (Eq. 18)"),
+    InfluenceLink("flash_temperature", "thermal_thickening",
+                  source="Sect. 4: thermal stress positively correlated with ΔT_fl (Eq. 19)"),
+    InfluenceLink("thermal_thickening", "thermal_force", source="Eq. 21: F_T = k e_T"),
+    InfluenceLink("thermal_thickening", "effective_half_backlash", -1,
+                  source="MODEL §12: b_eff = b_n − e_T"),
+    InfluenceLink("thermal_thickening", "stiffness", -1,
+                  source="Eqs. 8 and 22: k_T = F_m/e_T in series with k_m"),
+    InfluenceLink("thermal_force", "tooth_force",
+                  source="Sect. 4: P positively correlated with the thermal stress (Eq. 23)"),
+    InfluenceLink("mesh_force", "tooth_force", perturb="deflection",
+                  source="Sect. 4: P positively correlated with the meshing force (Eq. 23)"),
 )
 
 

@@ -79,6 +79,36 @@ def _missing(key: str, figure: str, title: str, claim: str) -> Section:
                                               "the analysis did not run", "-"),))
 
 
+#: The figure, title and claim of the sections that test one statement of one analysis.
+_HEADS: dict[str, tuple[str, str, str]] = {
+    "fig2": ("Fig. 2", "Mesh stiffness and damping",
+             "The mesh stiffness varies periodically over each mesh period and the mesh "
+             "damping, made from a damping ratio and the stiffness (Eq. 9), follows it "
+             "(Sect. 2.2, Fig. 2)."),
+    "fig4": ("Fig. 4b", "Bode diagram of rotor 1",
+             "The computed unbalance response of rotor 1 peaks at about 15 500 rpm, the "
+             "measured one at about 15 000 rpm, 3.3 % apart (Sect. 3, Fig. 4)."),
+    "fig6": ("Fig. 6", "Bifurcation diagram, 5000 N m, 30 cP",
+             "At 5000 N m and 30 cP the response is chaotic mainly between 1/3 and 1/2 of the "
+             "first critical speed and quasi-periodic elsewhere (Sect. 4.1, Fig. 6)."),
+    "fig14": ("Fig. 14", "Sensitivity of the chaotic speed range",
+              "The chaotic speed range Q changes more with the viscosity than with the torque "
+              "at equal variation rates (Sect. 4.4, Fig. 14)."),
+    "friction": ("Central claim",
+                 "Flash temperature with computed and constant friction (the central claim)",
+                 "With μ from the lubrication state the flash temperature first rises and then "
+                 "falls with the speed, whereas with a constant μ it rises slowly (Sect. 4.1, "
+                 "Conclusion 2, after Gou et al. 2017)."),
+}
+
+
+def _head(key: str, results: Any) -> tuple[tuple[str, str, str], Section | None]:
+    """The figure, title and claim of section ``key`` (:data:`_HEADS`), and its "not
+    computed" section when ``results`` (what its analysis gave) is None."""
+    head = _HEADS[key]
+    return head, (_missing(key, *head) if results is None else None)
+
+
 def _critical_speed(data: Mapping[str, Any]) -> tuple[float, str]:
     peak = data.get("fig4", {}).get("peak_speed_rpm")
     if peak is not None and math.isfinite(peak):
@@ -88,13 +118,10 @@ def _critical_speed(data: Mapping[str, Any]) -> tuple[float, str]:
 
 # ---------------------------------------------------------------------------------- Fig. 2
 def _fig2(data, figures) -> Section:
-    title = "Mesh stiffness and damping"
-    claim = ("The mesh stiffness varies periodically over each mesh period and the mesh "
-             "damping, made from a damping ratio and the stiffness (Eq. 9), follows it "
-             "(Sect. 2.2, Fig. 2).")
     d = data.get("fig2")
-    if d is None:
-        return _missing("fig2", "Fig. 2", title, claim)
+    (figure, title, claim), missing = _head("fig2", d)
+    if missing:
+        return missing
     k_var = (d["stiffness_max"] - d["stiffness_min"]) / d["stiffness_mean"]
     c_var = (d["damping_max"] - d["damping_min"]) / d["damping_mean"]
     r = d["correlation"]
@@ -110,18 +137,16 @@ def _fig2(data, figures) -> Section:
              "its text, so the magnitudes are not compared.")
     rule = ("agrees when both k_m(t) and c(t) vary (peak-to-peak > 0.1 % of the mean) and "
             "their correlation over the mesh period exceeds 0.9")
-    return Section("fig2", "Fig. 2", title, (Check(claim, model, verdict, rule, cause),),
+    return Section("fig2", figure, title, (Check(claim, model, verdict, rule, cause),),
                    figures=("fig2",))
 
 
 # --------------------------------------------------------------------------------- Fig. 4b
 def _fig4(data, figures) -> Section:
-    title = "Bode diagram of rotor 1"
-    claim = ("The computed unbalance response of rotor 1 peaks at about 15 500 rpm, the "
-             "measured one at about 15 000 rpm, 3.3 % apart (Sect. 3, Fig. 4).")
     d = data.get("fig4")
-    if d is None:
-        return _missing("fig4", "Fig. 4b", title, claim)
+    (figure, title, claim), missing = _head("fig4", d)
+    if missing:
+        return missing
     peak = d["peak_speed_rpm"]
     verdict = v.combine([v.relative_match(peak, PAPER_PEAK_RPM, PEAK_TOLERANCE),
                          v.relative_match(peak, MEASURED_PEAK_RPM, PEAK_TOLERANCE)])
@@ -134,7 +159,7 @@ def _fig4(data, figures) -> Section:
     cause = ("The paper gives no shaft dimensions; the example's shaft geometry is calibrated "
              "so that this peak lands at 15 000-15 500 rpm (MODEL.md §16, docs/model.md), so "
              "an agreement here checks the calibration, not a prediction.")
-    return Section("fig4", "Fig. 4b", title, (Check(claim, model, verdict, rule, cause),),
+    return Section("fig4", figure, title, (Check(claim, model, verdict, rule, cause),),
                    figures=("fig4",))
 
 
@@ -215,12 +240,10 @@ def _undetermined(series) -> list[bool]:
 
 
 def _fig6(data, figures, critical, critical_text) -> Section:
-    title = "Bifurcation diagram, 5000 N m, 30 cP"
-    claim = ("At 5000 N m and 30 cP the response is chaotic mainly between 1/3 and 1/2 of the "
-             "first critical speed and quasi-periodic elsewhere (Sect. 4.1, Fig. 6).")
     s = data.get("bifurcation_base")
-    if s is None:
-        return _missing("fig6", "Fig. 6", title, claim)
+    (figure, title, claim), missing = _head("fig6", s)
+    if missing:
+        return missing
     band = (critical / 3.0, critical / 2.0)
     verdict = v.chaos_in_band(s["speeds_rpm"], s["chaotic"], band,
                               undetermined=_undetermined(s))
@@ -231,7 +254,7 @@ def _fig6(data, figures, critical, critical_text) -> Section:
             "no chaotic speed disagrees only when no speed is undetermined")
     cause = (_chaos_cause(s) if not any(s["chaotic"]) else
              "chaotic speeds found; see the diagram")
-    return Section("fig6", "Fig. 6", title, (Check(claim, model, verdict, rule, cause),),
+    return Section("fig6", figure, title, (Check(claim, model, verdict, rule, cause),),
                    figures=("bifurcation_base",))
 
 
@@ -363,12 +386,12 @@ def _critical_map(key, figure, title, claim, data, kind, band_values, largest) -
 
 
 def _fig14(data, figures) -> Section:
-    title = "Sensitivity of the chaotic speed range"
-    claim = ("The chaotic speed range Q changes more with the viscosity than with the torque "
-             "at equal variation rates (Sect. 4.4, Fig. 14).")
     d = data.get("sensitivity")
-    if d is None or not {"viscosity", "torque"} <= set(d["parameters"]):
-        return _missing("fig14", "Fig. 14", title, claim)
+    if d is not None and not {"viscosity", "torque"} <= set(d["parameters"]):
+        d = None  # the sensitivity to one parameter only: nothing to compare
+    (figure, title, claim), missing = _head("fig14", d)
+    if missing:
+        return missing
     visc, torque = d["parameters"]["viscosity"], d["parameters"]["torque"]
     pairs = []
     for rate_v, q_v in zip(visc["parameter_rate"], visc["chaotic_range_rate"], strict=True):
@@ -390,16 +413,13 @@ def _fig14(data, figures) -> Section:
             "variation rate; not comparable when |ΔQ/Q| is undefined (Q = 0 at the base)")
     cause = ("Q = 0 at the base parameters: the base diagram has no chaos, so no relative "
              "change of Q exists" if not pairs else "computed from the two sweeps")
-    return Section("fig14", "Fig. 14", title, (Check(claim, model, verdict, rule, cause),),
+    return Section("fig14", figure, title, (Check(claim, model, verdict, rule, cause),),
                    figures=("sensitivity",))
 
 
 # ------------------------------------------------------------------------- central claim
 def _friction(data, figures) -> Section:
-    title = "Flash temperature with computed and constant friction (the central claim)"
-    claim = ("With μ from the lubrication state the flash temperature first rises and then "
-             "falls with the speed, whereas with a constant μ it rises slowly (Sect. 4.1, "
-             "Conclusion 2, after Gou et al. 2017).")
+    figure, title, claim = _HEADS["friction"]
     checks, figs = [], []
     for tag, label in (("continuous", "continuous load sharing (default)"),
                        ("paper", "the paper's piecewise load sharing (Eq. 14)")):
@@ -426,8 +446,8 @@ def _friction(data, figures) -> Section:
         checks.append(Check(claim + f" [{label}]", model, verdict, rule, cause))
         figs.append(f"compare_friction_{tag}")
     if not checks:
-        return _missing("friction", "Central claim", title, claim)
-    return Section("friction", "Central claim", title, tuple(checks), figures=tuple(figs))
+        return _missing("friction", figure, title, claim)
+    return Section("friction", figure, title, tuple(checks), figures=tuple(figs))
 
 
 def build_sections(data: Mapping[str, Any], figures: Mapping[str, Sequence[str]] | None = None

@@ -42,12 +42,16 @@ def _pm(values: Sequence[float | None], errors: Sequence[float | None], pick) ->
     return f"{g(x)} ± {g(e, 2)}"
 
 
+def _computed(data: Mapping[str, Any], prefix: str, cases) -> list[tuple[str, Any]]:
+    """(label, results) of each case ``(suffix, label, ...)`` whose analysis
+    ``<prefix><suffix>`` ran (is in ``data``), in the order of ``cases``."""
+    return [(label, data[prefix + suffix]) for suffix, label, *_ in cases
+            if data.get(prefix + suffix) is not None]
+
+
 def _diagrams(data: Mapping[str, Any]) -> Table | None:
     rows = []
-    for key, label, *_ in DIAGRAM_CASES:
-        s = data.get(f"bifurcation_{key}")
-        if s is None:
-            continue
+    for label, s in _computed(data, "bifurcation_", DIAGRAM_CASES):
         lyap = s.get("lyapunov_exponent", [])
         error = s.get("lyapunov_standard_error", [])
         converged = [c for c in s.get("lyapunov_converged", []) if c is not None]
@@ -75,10 +79,8 @@ def _diagrams(data: Mapping[str, Any]) -> Table | None:
 
 def _maps(data: Mapping[str, Any]) -> Table | None:
     rows = []
-    for kind, label in (("viscosity", "critical viscosity"), ("torque", "critical torque")):
-        d = data.get(f"critical_{kind}")
-        if d is None:
-            continue
+    for label, d in _computed(data, "critical_", (("viscosity", "critical viscosity"),
+                                                  ("torque", "critical torque"))):
         rows.append((label, f"{g(d['range'][0])} - {g(d['range'][1])} {d['unit']}",
                      ", ".join(f"{k} {n}" for k, n in d["status_counts"].items() if n),
                      tally(d.get("chaotic_side", [])) if d.get("chaotic_side") else "-",
@@ -109,10 +111,8 @@ def _sensitivity(data: Mapping[str, Any]) -> Table | None:
 
 def _friction(data: Mapping[str, Any]) -> Table | None:
     rows = []
-    for tag, label in (("continuous", "continuous"), ("paper", "paper (Eq. 14)")):
-        d = data.get(f"compare_friction_{tag}")
-        if d is None:
-            continue
+    for label, d in _computed(data, "compare_friction_", (("continuous", "continuous"),
+                                                          ("paper", "paper (Eq. 14)"))):
         for kind in ("lubrication", "constant"):
             e = d[kind]
             flash = np.array([np.nan if x is None else x for x in e["flash_temperature_max"]])
