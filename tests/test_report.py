@@ -487,3 +487,11 @@ def test_reproduce_quick_end_to_end(tmp_path):
     assert not second["cluster_started"]
     sweeps = [c for c in second["commands"] if "--resume" in c["command"]]
     assert len(sweeps) == 8 and not any(c["points_computed"] for c in sweeps)
+
+
+def test_every_sweep_step_has_its_place_in_the_order_on_a_cluster():
+    """The steps that run at once start in AT_ONCE_ORDER: it names each sweep step once."""
+    from gearrotor.report.runner import AT_ONCE_ORDER
+    from gearrotor.report.steps import STEPS
+
+    assert sorted(AT_ONCE_ORDER) == sorted(key for key, _, _, sweeps in STEPS if sweeps)

@@ -22,6 +22,7 @@ turns into verdicts; nothing here judges.
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -236,25 +237,46 @@ def run_analyses(model, directory: str | Path, options: ReproduceOptions, *,
     return results
 
 
+#: The order in which the sweep steps start on a cluster: the longest continuation chains
+#: first (a diagram is one chain of all its speeds, a friction comparison two chains one
+#: after the other), the steps of many short chains or independent points after them, to
+#: fill the workers while the long chains run.  Points submitted first run first (Dask
+#: orders ready tasks by submission), so a chain started last would finish last, alone.
+AT_ONCE_ORDER = ("bifurcation_base", "bifurcation_viscosity_60", "bifurcation_torque_2500",
+                 "compare_friction_continuous", "compare_friction_paper", "sensitivity",
+                 "critical_viscosity", "critical_torque")
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
 def _run_at_once(steps, ctx: StepContext, clock: float, start, ended, finish) -> None:
     """The steps without sweeps here first, then the sweep steps in threads (their points on
-    the cluster), and ``finish`` (the figures) here when they have all ended: drawn while
-    the threads' Dask clients run, a figure took about four times as long (they share
-    this process's interpreter lock).  A failure stops waiting for the others."""
+    the cluster), at most one more at a time than there are workers, in the order of
+    :data:`AT_ONCE_ORDER`, and ``finish`` (the figures) here when they have all ended:
+    drawn while the threads' Dask clients run, a figure took about four times as long
+    (they share this process's interpreter lock).  A failure stops waiting for the
+    others."""
     outputs = {}
     for key, label, step, sweeps in steps:
         if not sweeps:
             start(key, label)
             outputs[key] = _timed(step, ctx, key, label, clock)
             ended(outputs[key][1])
-    pool = ThreadPoolExecutor(max_workers=max(1, sum(s[3] for s in steps)),
+
+    def run(key, label, step):
+        start(key, label)
+        return _timed(step, ctx, key, label, clock)
+
+    sweeps = sorted((s for s in steps if s[3]), key=lambda s: AT_ONCE_ORDER.index(s[0]))
+    pool = ThreadPoolExecutor(max_workers=(ctx.options.workers or _cores()) + 1,
                               thread_name_prefix="gearrotor-report")
     try:
-        pending = []
-        for key, label, step, sweeps in steps:
-            if sweeps:
-                start(key, label)
-                pending.append(pool.submit(_timed, step, ctx, key, label, clock))
+        pending = [pool.submit(run, key, label, step) for key, label, step, _ in sweeps]
         for future in as_completed(pending):
             output, record = future.result()
             outputs[record["key"]] = output, record
