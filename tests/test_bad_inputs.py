@@ -257,7 +257,7 @@ CASES = [
     sweep("reproduce", "--map-speeds", "6000:6000:1", expect=("--map-speeds", "'6000:6000:1'",
                                                               "sensitivity")),
     sweep("reproduce", "--only", ",", expect=("--only", "','")),
-    sweep("reproduce", "--dpi", "10", expect=("--dpi", "10", "50..600")),
+    sweep("reproduce", "--dpi", "10", expect=("--dpi", "10", ">= 50 and <= 600")),
     sweep("reproduce", "--dpi", "x", expect=("--dpi", "'x'")),
     # ---------------------------------------------------------------- critical maps
     sweep("critical-viscosity", "--speeds", SPEEDS, "--viscosity-range", "10",

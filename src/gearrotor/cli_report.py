@@ -65,7 +65,7 @@ def _check_grid(text: str, option: str, *, at_least: int = 1) -> None:
 @click.option("--serial", is_flag=True,
               help="No cluster: the steps one after the other in this process, with "
                    "progress bars (default: off).")
-@click.option("--dpi", type=Number(low=1, integer=True), default=150, show_default=True,
+@click.option("--dpi", type=Number(low=50, high=600, integer=True), default=150, show_default=True,
               help="Resolution of the report's PNG figures (50-600).")
 @click.option("--svg", is_flag=True,
               help="Also write each figure of the report as DIR/figures/NAME.svg (default: "

@@ -151,7 +151,9 @@ def _nodes(cfg, system, nodes):
                    "used when --from and --to are not given).")
 @with_options(_NODES_AND_STEPS)
 @click.option("--segment-steps", type=_COUNT, default=None,
-              help="Steps with one step length and one set of speed parameters (default 64).")
+              help="Shortest segment of one step length and one set of speed parameters, in "
+                   "steps; segments grow to 16 times it where the step length changes "
+                   "slowly (default 64).")
 @click.option("--band-width", type=_POSITIVE_RPM, default=None,
               help="Speed band of one eigenbasis [rpm] (default 1000).")
 @click.option("--record-every", type=_COUNT, default=None, help="Record every N steps (default 8).")

@@ -387,7 +387,7 @@ def runup_summary(ds: xr.Dataset, tracks: xr.Dataset) -> dict:
 
 # ------------------------------------------------------------------ runup-rates sweep
 PASSAGES = ("critical", "mesh")
-RATES_CODE_VERSION = "runup-rates-1"
+RATES_CODE_VERSION = "runup-rates-2"  # 2: growing segments, band speed weighted by steps
 
 
 def rates_schema(n_nodes: int):
