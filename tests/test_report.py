@@ -495,3 +495,36 @@ def test_every_sweep_step_has_its_place_in_the_order_on_a_cluster():
     from gearrotor.report.steps import STEPS
 
     assert sorted(AT_ONCE_ORDER) == sorted(key for key, _, _, sweeps in STEPS if sweeps)
+
+
+def test_an_aborted_report_closes_its_cluster_with_the_dask_loggers_silenced():
+    """After a failed step or Ctrl-C the sweep threads' clients lose their scheduler: the
+    cluster is closed and every ``distributed`` logger (those the Dask configuration gives
+    their own level too) is set to CRITICAL; a normal close leaves the levels alone."""
+    import logging
+
+    from gearrotor.api.runs import _OnDemandCluster
+
+    class Cluster:
+        closed = False
+
+        def close(self):
+            self.closed = True
+
+    names = ("distributed", "distributed.client", "distributed.comm")
+    saved = {name: logging.getLogger(name).level for name in names}
+    logging.getLogger("distributed.client").setLevel(logging.WARNING)
+    try:
+        normal = _OnDemandCluster(1)
+        normal.cluster = Cluster()
+        normal.close()
+        assert normal.cluster.closed
+        assert logging.getLogger("distributed.client").level == logging.WARNING
+        aborted = _OnDemandCluster(1)
+        aborted.cluster = Cluster()
+        aborted.close(aborted=True)
+        assert aborted.cluster.closed
+        assert all(logging.getLogger(name).level == logging.CRITICAL for name in names)
+    finally:
+        for name, level in saved.items():
+            logging.getLogger(name).setLevel(level)

@@ -301,11 +301,14 @@ def reproduce(model, output: str | Path, *, quick: bool = False,
         summary = write_report(model, Path(output), options, command=command, cluster=cluster,
                                progress=progress, show_progress=show_command_progress,
                                validation_md=validation_md)
-    except ReproduceError as exc:
-        raise AnalysisError(str(exc)) from None
-    finally:
+    except BaseException as exc:  # a failed step or Ctrl-C: other steps' sweeps still run
         if cluster is not None:
-            cluster.close()
+            cluster.close(aborted=True)
+        if isinstance(exc, ReproduceError):
+            raise AnalysisError(str(exc)) from None
+        raise
+    if cluster is not None:
+        cluster.close()
     summary["cluster_started"] = cluster is not None and cluster.started
     summary["cpu_time_s"] = {k: v - cpu[k] for k, v in _cpu_seconds().items()}
     return Result("reproduce", xr.Dataset(), summary)
@@ -333,9 +336,22 @@ class _OnDemandCluster:
                 self.cluster = local_cluster(self.workers)
             return self.cluster.scheduler_address
 
-    def close(self) -> None:
-        if self.cluster is not None:
-            self.cluster.close()
+    def close(self, aborted: bool = False) -> None:
+        """Close the cluster.  ``aborted``: the report stopped (a failed step, Ctrl-C) while
+        sweep threads were still connected; their Dask clients would then log their lost
+        scheduler (reconnection attempts and tracebacks, about 80 lines over 10 s), so the
+        ``distributed`` loggers (each of them: its configuration gives some their own
+        level) are set to CRITICAL for the rest of the process, and the error that stopped
+        the report is the one the user sees."""
+        if self.cluster is None:
+            return
+        if aborted:
+            import logging
+
+            for name in ["distributed", *logging.root.manager.loggerDict]:
+                if name.split(".")[0] == "distributed":  # its config sets some levels apart
+                    logging.getLogger(name).setLevel(logging.CRITICAL)
+        self.cluster.close()
 
 
 def _cpu_seconds() -> dict[str, float]:
