@@ -2,8 +2,8 @@
 
 Times, per call, in one process (best of ``--repeats`` loops of ``--calls`` calls, thread
 CPU time, the parts in turn within each repeat): the run-up's eight-input sweep over the
-modes (``kernels.runup._sweep8``), the stationary kernel's four-input sweep
-(``kernels.modal._sweep_friction3``, the baseline), the per-segment coefficients
+modes and the stationary kernel's four-input sweep (the baseline), both
+``kernels.modal_update.modal_update`` as the kernels call it, the per-segment coefficients
 (``kernels.runup.segment_coefficients``) and one record of the x, y displacements of
 nodes 1 and 3 (``kernels.runup._record``).  The band is the example's at
 8000 rpm with the default options.  Per step, the segment update costs its time divided by
@@ -30,6 +30,7 @@ from gearrotor.integrate.runup_bands import band_plan, segment_coefficients
 from gearrotor.io.config import load_config
 from gearrotor.kernels import modal
 from gearrotor.kernels import runup as kernel
+from gearrotor.kernels.modal_update import modal_update
 from gearrotor.system.model import build_system
 from gearrotor.tribology.friction import XuExtrapolationWarning
 
@@ -39,18 +40,25 @@ RPM = math.pi / 30.0
 
 @njit
 def _loop_sweep8(calls, work, zeta, sigma, outputs):
+    amplification = work.amplification
+    gains = work.gains
+    mesh_outputs = outputs[kernel.OUT_W:kernel.OUT_WV + 2]
     total = 0.0
     for _ in range(calls):
-        d, v = kernel._sweep8(work.amplification, work.gains, zeta, sigma, outputs)
+        d, v = modal_update(amplification, gains, mesh_outputs, zeta, (
+            sigma[0], sigma[1], sigma[2], sigma[3], sigma[4], sigma[5], sigma[6], sigma[7]))
         total += d + v
     return total
 
 
 @njit
 def _loop_stationary(calls, modes, zeta):
+    amplification = modes[modal.MODE_A:modal.MODE_A + 2]
+    outputs = modes[modal.MODE_W:modal.MODE_WV + 2]
+    gains = modes[modal.MODE_G:]
     total = 0.0
     for _ in range(calls):
-        d, v = modal._sweep_friction3(modes, zeta, 1e-3, 2e-3, 3e-3, 4e-3)
+        d, v = modal_update(amplification, gains, outputs, zeta, (1e-3, 2e-3, 3e-3, 4e-3))
         total += d + v
     return total
 

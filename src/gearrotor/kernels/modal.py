@@ -26,9 +26,10 @@ from numba import njit
 
 from gearrotor.kernels import common
 from gearrotor.kernels import layout as L
+from gearrotor.kernels.modal_update import modal_update
 
-# rows of ModalModel.modes: one contiguous table, so that the sweep takes two arrays (the
-# table and zeta) instead of eighteen rows (fewer arguments and runtime alias checks)
+# rows of ModalModel.modes: one contiguous table (fewer arguments and runtime alias checks
+# than eighteen row arrays); the per-mode update reads it as three row blocks: A; W, WV; G
 MODE_A = 0  #: re, im of A_i
 MODE_W = 2  #: re, im of the deflection weights (2 for a conjugate pair, 1 for a real mode)
 MODE_WV = 4  #: re, im of the deflection-rate weights
@@ -93,81 +94,16 @@ class KernelOutput(NamedTuple):
 # - no early exit from the loop or from helpers (it defeats the reference-count pruning);
 # - no call with array arguments on a branch that the compile-time flags do not prune
 #   (its mere presence made a step 5x slower);
-# - the per-mode sweep is one fused pass over one table (see the sweeps below).
+# - the per-mode update is one fused pass over the modes (see below).
 
 
-# The sweeps (16 multiply-adds per mode with three friction inputs, 137 modes in the
-# example) are compiled with fastmath 'reassoc' and 'contract' only: 'reassoc' lets the two
-# reductions vectorise (it only reorders the sums), 'contract' fuses a * b + c into one FMA
-# (one rounding instead of two; ~30 instead of ~16 operations per mode without it).
-# Neither changes the handling of NaN/Inf or signed zeros; the results are deterministic
-# for a given machine and differ from the plain order of operations by round-off only
-# (kernel == reference to 1e-9 is tested, tests/test_kernel_fast_paths.py). One function
-# per number of inputs: the row count is a compile-time constant (zero rows for unused
-# inputs cost ~20 % per input; an inner loop over the inputs does not vectorise). Measured
-# on the example (numba 0.68, AVX2 code): the three-input sweep of one table ~1.5x faster
-# than the former four-input sweep of eighteen row arrays without 'contract'.
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def _sweep(modes, zeta, sig0):
-    """zeta <- A zeta + G_0 sigma_0; return Re(W . zeta), Re(WV . zeta) of the new zeta."""
-    dsum = 0.0
-    vsum = 0.0
-    for i in range(zeta.shape[1]):
-        zr = zeta[0, i]
-        zi = zeta[1, i]
-        nr = modes[MODE_A, i] * zr - modes[MODE_A + 1, i] * zi + modes[MODE_G, i] * sig0
-        ni = modes[MODE_A, i] * zi + modes[MODE_A + 1, i] * zr + modes[MODE_G + 1, i] * sig0
-        zeta[0, i] = nr
-        zeta[1, i] = ni
-        dsum += modes[MODE_W, i] * nr - modes[MODE_W + 1, i] * ni
-        vsum += modes[MODE_WV, i] * nr - modes[MODE_WV + 1, i] * ni
-    return dsum, vsum
-
-
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def _sweep_friction3(modes, zeta, sig0, s1, s2, s3):
-    """As :func:`_sweep` plus up to three friction inputs s_k along G_k (rows MODE_G + 2k).
-
-    The gear-rotor models have exactly three friction directions (translation, pinion and
-    wheel torsion); fewer use this pass with zero rows and s_k = 0.
-    """
-    dsum = 0.0
-    vsum = 0.0
-    for i in range(zeta.shape[1]):
-        zr = zeta[0, i]
-        zi = zeta[1, i]
-        nr = (modes[MODE_A, i] * zr - modes[MODE_A + 1, i] * zi + modes[MODE_G, i] * sig0
-              + modes[MODE_G + 2, i] * s1 + modes[MODE_G + 4, i] * s2
-              + modes[MODE_G + 6, i] * s3)
-        ni = (modes[MODE_A, i] * zi + modes[MODE_A + 1, i] * zr + modes[MODE_G + 1, i] * sig0
-              + modes[MODE_G + 3, i] * s1 + modes[MODE_G + 5, i] * s2
-              + modes[MODE_G + 7, i] * s3)
-        zeta[0, i] = nr
-        zeta[1, i] = ni
-        dsum += modes[MODE_W, i] * nr - modes[MODE_W + 1, i] * ni
-        vsum += modes[MODE_WV, i] * nr - modes[MODE_WV + 1, i] * ni
-    return dsum, vsum
-
-
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def _sweep_friction4(modes, zeta, sig0, s1, s2, s3, s4):
-    """As :func:`_sweep_friction3` with a fourth friction input (MAX_FUSED_FRICTION)."""
-    dsum = 0.0
-    vsum = 0.0
-    for i in range(zeta.shape[1]):
-        zr = zeta[0, i]
-        zi = zeta[1, i]
-        nr = (modes[MODE_A, i] * zr - modes[MODE_A + 1, i] * zi + modes[MODE_G, i] * sig0
-              + modes[MODE_G + 2, i] * s1 + modes[MODE_G + 4, i] * s2
-              + modes[MODE_G + 6, i] * s3 + modes[MODE_G + 8, i] * s4)
-        ni = (modes[MODE_A, i] * zi + modes[MODE_A + 1, i] * zr + modes[MODE_G + 1, i] * sig0
-              + modes[MODE_G + 3, i] * s1 + modes[MODE_G + 5, i] * s2
-              + modes[MODE_G + 7, i] * s3 + modes[MODE_G + 9, i] * s4)
-        zeta[0, i] = nr
-        zeta[1, i] = ni
-        dsum += modes[MODE_W, i] * nr - modes[MODE_W + 1, i] * ni
-        vsum += modes[MODE_WV, i] * nr - modes[MODE_WV + 1, i] * ni
-    return dsum, vsum
+# The per-mode update (16 multiply-adds per mode with three friction inputs, 137 modes in
+# the example) is kernels.modal_update.modal_update, shared with the run-up kernel: one
+# compiled version per number of inputs (the tuple's length), so the row count is a
+# compile-time constant (zero rows for unused inputs cost ~20 % per input).  Measured on the
+# example (numba 0.68, AVX2 code): the three-input pass over one table ~1.5x faster than the
+# former four-input sweep of eighteen row arrays without 'contract'; the shared update
+# against the three functions it replaced in docs/performance.md (bench/kernel_ab.py).
 
 
 @njit(cache=True)
@@ -232,7 +168,10 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
      hook_tables, sc, counters, hook_state, work, status, status_value,
      section_next) = common.shared_arrays(model, state, out)
     h, k_ref, bound, nominal_backlash, n_phase, every = common.step_constants(ints, reals)
-    modes = model.modes
+    modes = model.modes  # its rows as the three views of the per-mode update
+    amplification = modes[MODE_A:MODE_A + 2]
+    outputs = modes[MODE_W:MODE_WV + 2]
+    gains = modes[MODE_G:]
     rigid_gain = model.rigid_gain
     rigid_out = model.rigid_out
     harmonic_coef = model.harmonic_coef
@@ -290,14 +229,14 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
              nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
         # linear part: one pass over the modes, driven by the inputs of step n
         if friction_inputs == 0:
-            dsum, vsum = _sweep(modes, zeta, sig0)
+            dsum, vsum = modal_update(amplification, gains, outputs, zeta, (sig0,))
         elif friction_inputs == 3:
-            dsum, vsum = _sweep_friction3(modes, zeta, sig0, sigma_friction[0],
-                                          sigma_friction[1], sigma_friction[2])
+            dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
+                sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2]))
         else:
-            dsum, vsum = _sweep_friction4(modes, zeta, sig0, sigma_friction[0],
-                                          sigma_friction[1], sigma_friction[2],
-                                          sigma_friction[3])
+            dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
+                sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2],
+                sigma_friction[3]))
         common.step_counters(counters, harmonic_index)
         dstar = dsum + common.harmonic_sum(HROW_DEFLECTION, harmonic_mean, harmonic_coef,
                                            harmonic_index, harmonic_table, counters)

@@ -54,6 +54,7 @@ from gearrotor.kernels.layout import (
     STATUS_N_RECORDED,
     STATUS_STEP,
 )
+from gearrotor.kernels.modal_update import modal_update
 from gearrotor.kernels.tribology import coupling_tribology
 
 # forcing kinds of a real forcing input (RunupModel.forcing_spec[:, 1])
@@ -280,34 +281,6 @@ def _sweep_inputs(amplification, gains, zeta, sigma, outputs):
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def _sweep8(amplification, gains, zeta, sigma, outputs):
-    """:func:`_sweep_inputs` for exactly eight inputs, fused in one pass over the modes.
-
-    The gear-rotor with three friction directions and four forcing inputs (the unbalance
-    of both rotors) has 1 + 3 + 4 = 8 inputs; written out, the pass vectorises across the
-    modes like the stationary kernel's sweep.
-    """
-    s0, s1, s2, s3 = sigma[0], sigma[1], sigma[2], sigma[3]
-    s4, s5, s6, s7 = sigma[4], sigma[5], sigma[6], sigma[7]
-    dsum = 0.0
-    vsum = 0.0
-    for i in range(zeta.shape[1]):
-        zr = zeta[0, i]
-        zi = zeta[1, i]
-        nr = (amplification[0, i] * zr - amplification[1, i] * zi
-              + gains[0, i] * s0 + gains[2, i] * s1 + gains[4, i] * s2 + gains[6, i] * s3
-              + gains[8, i] * s4 + gains[10, i] * s5 + gains[12, i] * s6 + gains[14, i] * s7)
-        ni = (amplification[0, i] * zi + amplification[1, i] * zr
-              + gains[1, i] * s0 + gains[3, i] * s1 + gains[5, i] * s2 + gains[7, i] * s3
-              + gains[9, i] * s4 + gains[11, i] * s5 + gains[13, i] * s6 + gains[15, i] * s7)
-        zeta[0, i] = nr
-        zeta[1, i] = ni
-        dsum += outputs[OUT_W, i] * nr - outputs[OUT_W + 1, i] * ni
-        vsum += outputs[OUT_WV, i] * nr - outputs[OUT_WV + 1, i] * ni
-    return dsum, vsum
-
-
-@njit(cache=True, fastmath={"reassoc", "contract"})
 def _record(records, column, sc, zeta, rigid, sigma, outputs, chi, mean, record_rigid):
     """Write the channels of the current state into records[:, column].
 
@@ -344,6 +317,7 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     slope = model.eigenvalue_slope
     psi = model.psi
     outputs = model.outputs
+    mesh_outputs = outputs[OUT_W:OUT_WV + 2]  # W, WV rows of the per-mode update
     rigid_gain = model.rigid_gain
     rigid_out = model.rigid_out
     rigid_mean = model.rigid_mean
@@ -409,8 +383,10 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
             j1 = 0 if j1 + 1 == n_phase else j1 + 1
             hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
                  nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
-            if n_in == 8:
-                dsum, vsum = _sweep8(amplification, gains, zeta, sigma, outputs)
+            if n_in == 8:  # three friction directions and the unbalance of both rotors
+                dsum, vsum = modal_update(amplification, gains, mesh_outputs, zeta, (
+                    sigma[0], sigma[1], sigma[2], sigma[3], sigma[4], sigma[5], sigma[6],
+                    sigma[7]))
             else:
                 dsum, vsum = _sweep_inputs(amplification, gains, zeta, sigma, outputs)
             counters[0] = n1

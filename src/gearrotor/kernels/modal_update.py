@@ -1,0 +1,74 @@
+"""The per-mode update of the modal kernels: one step of the trapezoidal rule per mode.
+
+Both the stationary modal kernel (``kernels.modal``) and the run-up kernel
+(``kernels.runup``) advance the modal coordinates zeta_i (the complex eigenbasis of the
+elastic first-order matrix, carried as zeta = eta - B sum_m psi_m sigma_m) by
+
+    zeta_i(n+1) = A_i zeta_i(n) + sum_m G_mi sigma_m(n),   G_m = (A + 1) B psi_m,
+
+and read the mesh deflection and its rate of the new zeta as d = Re(sum_i W_i zeta_i) and
+v = Re(sum_i WV_i zeta_i), with A_i = (1 + h lambda_i / 2) / (1 - h lambda_i / 2) and
+B_i = (h / 2) / (1 - h lambda_i / 2) (the trapezoidal rule, Newmark gamma = 1/2,
+beta = 1/4, on the first-order form; see the module docstrings of both kernels).
+"""
+
+from numba import njit
+
+
+# Compiled with fastmath 'reassoc' and 'contract' only: 'reassoc' lets the two reductions
+# vectorise (it only reorders the sums), 'contract' fuses a * b + c into one FMA (one
+# rounding instead of two; ~30 instead of ~16 operations per mode without it).  Neither
+# changes the handling of NaN/Inf or signed zeros; the results are deterministic for a given
+# machine and differ from the plain order of operations by round-off only (kernel ==
+# reference to 1e-9 is tested, tests/test_kernel_fast_paths.py, tests/test_runup.py).  Not
+# inlined: inlined into a step loop it loses its fastmath flags (2x slower, see
+# docs/performance.md).  The inputs are a homogeneous tuple: numba compiles one version per
+# tuple length, so the loop over the inputs has a compile-time trip count and is unrolled
+# into one fused pass over the modes that vectorises across the modes (a loop over an input
+# array of run-time length does not: ``kernels.runup._sweep_inputs`` takes one pass per
+# input instead).
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def modal_update(amplification, gains, outputs, zeta, inputs):
+    """zeta <- A zeta + sum_m G_m sigma_m; return Re(W . zeta), Re(WV . zeta) of the new zeta.
+
+    Parameters
+    ----------
+    amplification : float64[2, n_modes]
+        Re and Im rows of A_i [-].
+    gains : float64[>= 2 len(inputs), n_modes]
+        Re and Im rows of G_m at rows 2 m and 2 m + 1 [per unit of sigma_m].
+    outputs : float64[4, n_modes]
+        Re and Im rows of the deflection weights W_i, then of the rate weights WV_i
+        [m per unit of zeta, m/s per unit of zeta].
+    zeta : float64[2, n_modes]
+        Re and Im rows of the modal coordinates, updated in place.
+    inputs : UniTuple(float64, n_in)
+        The scalar inputs sigma_m(n) of the step [N] (sigma_0 along the mesh direction,
+        then the friction and, in the run-up, the forcing inputs).
+
+    Returns
+    -------
+    (d, v) : float, float
+        Re(W . zeta) [m] and Re(WV . zeta) [m/s] of the updated zeta.
+
+    Notes
+    -----
+    zeta_i(n+1) = A_i zeta_i(n) + sum_m G_mi sigma_m(n), d = Re(sum_i W_i zeta_i(n+1)),
+    v = Re(sum_i WV_i zeta_i(n+1)): the recurrence of the module docstring, in real
+    arithmetic (re, im rows), one pass over the modes.
+    """
+    dsum = 0.0
+    vsum = 0.0
+    for i in range(zeta.shape[1]):
+        zr = zeta[0, i]
+        zi = zeta[1, i]
+        nr = amplification[0, i] * zr - amplification[1, i] * zi
+        ni = amplification[0, i] * zi + amplification[1, i] * zr
+        for m in range(len(inputs)):
+            nr += gains[2 * m, i] * inputs[m]
+            ni += gains[2 * m + 1, i] * inputs[m]
+        zeta[0, i] = nr
+        zeta[1, i] = ni
+        dsum += outputs[0, i] * nr - outputs[1, i] * ni
+        vsum += outputs[2, i] * nr - outputs[3, i] * ni
+    return dsum, vsum
