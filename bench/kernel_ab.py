@@ -114,10 +114,11 @@ def runup_case(config, system, args, base_module, tree_module):
     return timings
 
 
-def ns_per_step(prepared, start, steps, clock="wall"):
+def ns_per_step(prepared, start, steps, clock="wall", every=1000):
     timer = time.perf_counter if clock == "wall" else time.thread_time
     t0 = timer()
-    integrate(prepared, initial_state=start, n_steps=steps, record=Recording(dofs=(0,), every=1000))
+    integrate(prepared, initial_state=start, n_steps=steps,
+              record=Recording(dofs=(0,), every=every))
     return (timer() - t0) / steps * 1e9
 
 
@@ -142,6 +143,8 @@ def main() -> None:
     parser.add_argument("--clock", choices=("wall", "thread"), default="wall",
                         help="wall time, or the CPU time of this thread (not counting the "
                         "time the thread waits for a core on a loaded machine)")
+    parser.add_argument("--record-every", type=int, default=1000,
+                        help="record DOF 0 every this many steps (modal and dense cases)")
     parser.add_argument("--runup-start", type=float, default=8000.0,
                         help="start speed of the run-up case [rpm]")
     parser.add_argument("--runup-span", type=float, default=500.0,
@@ -186,7 +189,8 @@ def main() -> None:
             order = (("base", base_set), ("tree", tree_set))
             for label, kernels in (order if pair % 2 == 0 else order[::-1]):
                 engine.kernel_set = kernels
-                timings[label].append(ns_per_step(prepared, start, steps, args.clock))
+                timings[label].append(ns_per_step(prepared, start, steps, args.clock,
+                                                  args.record_every))
         engine.kernel_set = tree_set
         print_row(case, timings)
 

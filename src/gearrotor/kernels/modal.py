@@ -196,103 +196,94 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
     next_record = common.next_sample_steps(start, ints, strides, section_next)
     n_dof = record_rigid.shape[0]
     capacity = records.shape[1]
-    # The record of the initial state here and of each accepted step in the loop are
-    # written out twice: one helper for both (inline or not) made the loop 1.13-1.89x
-    # slower (bench/kernel_ab.py, 2026-12-23, docs/performance.md).
-    if record_start:
-        if n0 == next_record:
-            column = status[L.STATUS_N_RECORDED]
-            if column < capacity:
-                _record(records, column, sc, counters, zeta, rigid, record_modes, record_chi,
-                        record_rigid, harmonic_index, harmonic_table, harmonic_coef,
-                        harmonic_mean, sig0, sigma_friction, n_friction)
-                status[L.STATUS_N_RECORDED] = column + 1
-            next_record += every
-        if common.section_due(n0, section_next):
-            _record_sections(
-                n0, poincare, poincare_count, section_next, strides, sc, counters, zeta,
-                rigid, record_modes, record_chi, record_rigid, harmonic_index,
-                harmonic_table, harmonic_coef, harmonic_mean, sig0, sigma_friction,
-                n_friction)
+    # One record block for the initial state and every accepted step: with record_start
+    # the first pass of the loop only records the initial state; every other pass takes
+    # one step and records its state when it is due.
+    unrecorded = record_start  # an accepted state (step counters[0]) not yet recorded
     step = 0
-    while step < n_steps and code == L.CODE_OK:
-        step += 1
-        # lagged coupling for step n+1 from the accepted state at n
-        # The hook call, the mesh solve and its checks and the update of the mesh state of
-        # this loop are written out, not taken from common.next_step_coupling, solve_step,
-        # checked_step and accept_mesh_state as the dense kernel does: with those calls the
-        # loop was 1.14-1.22x slower (median ns per step over 9-15 alternating pairs of
-        # bench/kernel_ab.py, 2026-12-20; written out: 1.01x), see docs/performance.md.
-        n1 = counters[0] + 1
-        j1 = n1 % n_phase
-        hook(sc[L.STATE_TOOTH_FORCE], sc[L.STATE_DEFLECTION], sc[L.STATE_DEFLECTION_RATE], j1,
-             nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
-        # linear part: one pass over the modes, driven by the inputs of step n
-        if friction_inputs == 0:
-            dsum, vsum = modal_update(amplification, gains, outputs, zeta, (sig0,))
-        elif friction_inputs == 3:
-            dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
-                sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2]))
-        else:
-            dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
-                sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2],
-                sigma_friction[3]))
-        common.step_counters(counters, harmonic_index)
-        dstar = dsum + common.harmonic_sum(HROW_DEFLECTION, harmonic_mean, harmonic_coef,
-                                           harmonic_index, harmonic_table, counters)
-        vstar = vsum + common.harmonic_sum(HROW_RATE, harmonic_mean, harmonic_coef,
-                                           harmonic_index, harmonic_table, counters)
-        for r in range(n_rigid):
-            ext = common.harmonic_sum(HROW_RIGID + r, harmonic_mean, harmonic_coef,
-                                      harmonic_index, harmonic_table, counters)
-            total = rigid[2, r] + ext
-            rho = rigid[0, r] + h * rigid[1, r] + 0.25 * h * h * total
-            rate = rigid[1, r] + 0.5 * h * total
-            rigid[0, r] = rho  # predictor; completed after the mesh solve
-            rigid[1, r] = rate
-            rigid[2, r] = ext
-            dstar += rigid_out[r] * rho
-            vstar += rigid_out[r] * rate
-        # nonlinear scalar solve (iterated for fixed_point coupling)
-        previous = int(sc[L.STATE_REGIME])
-        d, r_, p, regime, flags, code = common.solve_lagged(
-            dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
-        iterations = 1
-        if fixed_point:
-            if code == L.CODE_OK:
-                d, r_, p, regime, flags, iterations, code = common.fixed_point_iterations(
-                    hook, dstar, vstar, j1, ints, reals, phase_tables, friction_chi,
-                    hook_params, hook_tables, previous, hook_state, hook_new, cpl_new,
-                    cpl_trial, d, r_, p, flags)
-        status[L.STATUS_ITERATIONS] += iterations
-        if code == L.CODE_OK and not (math.isfinite(d) and math.isfinite(p)
-                                      and math.isfinite(r_)):
-            code = L.CODE_NONFINITE
-        if code == L.CODE_OK and abs(d) > bound:
-            code = L.CODE_DEFLECTION_BOUND
-        if code != L.CODE_OK:
-            status[L.STATUS_STEP] = n1
-            status_value[0] = d if code != L.CODE_NO_SOLUTION else dstar
-            status_value[1] = p
-        else:
-            sc[L.STATE_TOOTH_FORCE] = p
-            sc[L.STATE_DEFLECTION] = d
-            sc[L.STATE_DEFLECTION_RATE] = r_
-            sc[L.STATE_REGIME] = regime
-            for k in range(cpl_new.shape[0]):
-                sc[L.STATE_COUPLING + k] = cpl_new[k]
-            for i in range(hook_new.shape[0]):
-                hook_state[i] = hook_new[i]
-            sig0 = _nonlinear_inputs(sc, k_ref, sigma_friction, n_friction)
+    while (step < n_steps or unrecorded) and code == L.CODE_OK:
+        if not unrecorded:
+            step += 1
+            # lagged coupling for step n+1 from the accepted state at n
+            # The hook call, the mesh solve and its checks and the update of the mesh state of
+            # this loop are written out, not taken from common.next_step_coupling, solve_step,
+            # checked_step and accept_mesh_state as the dense kernel does: with those calls the
+            # loop was 1.14-1.22x slower (median ns per step over 9-15 alternating pairs of
+            # bench/kernel_ab.py, 2026-12-20; written out: 1.01x), see docs/performance.md.
+            n1 = counters[0] + 1
+            j1 = n1 % n_phase
+            hook(sc[L.STATE_TOOTH_FORCE], sc[L.STATE_DEFLECTION], sc[L.STATE_DEFLECTION_RATE], j1,
+                 nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
+            # linear part: one pass over the modes, driven by the inputs of step n
+            if friction_inputs == 0:
+                dsum, vsum = modal_update(amplification, gains, outputs, zeta, (sig0,))
+            elif friction_inputs == 3:
+                dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
+                    sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2]))
+            else:
+                dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
+                    sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2],
+                    sigma_friction[3]))
+            common.step_counters(counters, harmonic_index)
+            dstar = dsum + common.harmonic_sum(HROW_DEFLECTION, harmonic_mean, harmonic_coef,
+                                               harmonic_index, harmonic_table, counters)
+            vstar = vsum + common.harmonic_sum(HROW_RATE, harmonic_mean, harmonic_coef,
+                                               harmonic_index, harmonic_table, counters)
             for r in range(n_rigid):
-                acc = rigid_gain[r, 0] * sig0
-                for k in range(n_friction):
-                    acc += rigid_gain[r, 1 + k] * sigma_friction[k]
-                rigid[0, r] += 0.25 * h * h * acc
-                rigid[1, r] += 0.5 * h * acc
-                rigid[2, r] += acc
-            common.count_flags(status, flags, regime)
-            if n1 == next_record:
+                ext = common.harmonic_sum(HROW_RIGID + r, harmonic_mean, harmonic_coef,
+                                          harmonic_index, harmonic_table, counters)
+                total = rigid[2, r] + ext
+                rho = rigid[0, r] + h * rigid[1, r] + 0.25 * h * h * total
+                rate = rigid[1, r] + 0.5 * h * total
+                rigid[0, r] = rho  # predictor; completed after the mesh solve
+                rigid[1, r] = rate
+                rigid[2, r] = ext
+                dstar += rigid_out[r] * rho
+                vstar += rigid_out[r] * rate
+            # nonlinear scalar solve (iterated for fixed_point coupling)
+            previous = int(sc[L.STATE_REGIME])
+            d, r_, p, regime, flags, code = common.solve_lagged(
+                dstar, vstar, j1, cpl_new, phase_tables, friction_chi, ints, reals, previous)
+            iterations = 1
+            if fixed_point:
+                if code == L.CODE_OK:
+                    d, r_, p, regime, flags, iterations, code = common.fixed_point_iterations(
+                        hook, dstar, vstar, j1, ints, reals, phase_tables, friction_chi,
+                        hook_params, hook_tables, previous, hook_state, hook_new, cpl_new,
+                        cpl_trial, d, r_, p, flags)
+            status[L.STATUS_ITERATIONS] += iterations
+            if code == L.CODE_OK and not (math.isfinite(d) and math.isfinite(p)
+                                          and math.isfinite(r_)):
+                code = L.CODE_NONFINITE
+            if code == L.CODE_OK and abs(d) > bound:
+                code = L.CODE_DEFLECTION_BOUND
+            if code != L.CODE_OK:
+                status[L.STATUS_STEP] = n1
+                status_value[0] = d if code != L.CODE_NO_SOLUTION else dstar
+                status_value[1] = p
+            else:
+                sc[L.STATE_TOOTH_FORCE] = p
+                sc[L.STATE_DEFLECTION] = d
+                sc[L.STATE_DEFLECTION_RATE] = r_
+                sc[L.STATE_REGIME] = regime
+                for k in range(cpl_new.shape[0]):
+                    sc[L.STATE_COUPLING + k] = cpl_new[k]
+                for i in range(hook_new.shape[0]):
+                    hook_state[i] = hook_new[i]
+                sig0 = _nonlinear_inputs(sc, k_ref, sigma_friction, n_friction)
+                for r in range(n_rigid):
+                    acc = rigid_gain[r, 0] * sig0
+                    for k in range(n_friction):
+                        acc += rigid_gain[r, 1 + k] * sigma_friction[k]
+                    rigid[0, r] += 0.25 * h * h * acc
+                    rigid[1, r] += 0.5 * h * acc
+                    rigid[2, r] += acc
+                common.count_flags(status, flags, regime)
+                unrecorded = True
+        if unrecorded:
+            unrecorded = False
+            n = counters[0]
+            if n == next_record:
                 column = status[L.STATUS_N_RECORDED]
                 if column < capacity:
                     if n_dof == 0:
@@ -304,9 +295,9 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
                                 n_friction)
                     status[L.STATUS_N_RECORDED] = column + 1
                 next_record += every
-            if common.section_due(n1, section_next):
+            if common.section_due(n, section_next):
                 _record_sections(
-                    n1, poincare, poincare_count, section_next, strides, sc, counters, zeta,
+                    n, poincare, poincare_count, section_next, strides, sc, counters, zeta,
                     rigid, record_modes, record_chi, record_rigid, harmonic_index,
                     harmonic_table, harmonic_coef, harmonic_mean, sig0, sigma_friction,
                     n_friction)
