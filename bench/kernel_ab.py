@@ -78,10 +78,22 @@ def base_kernels(revision: str, directory: Path):
 
 
 def base_runup_kernel():
-    """The base's run-up kernel module, its cached kernels keyed by the tree's hooks."""
+    """The base's run-up kernel module, its cached kernels keyed by the tree's hooks.
+
+    The driver builds the per-band scratch with the tree's ``runup_work``; each base kernel
+    gets it as the base's ``RunupWork`` (the same arrays, by field name).
+    """
     base = importlib.import_module(f"{BASE_PACKAGE}.runup")
     tree = runup_driver._kernel
-    base.KNOWN_HOOKS = tuple((tree_hook, base_kernel) for (tree_hook, _), (_, base_kernel)
+
+    def with_base_work(kernel):
+        def run(model, state, work, *rest):
+            kernel(model, state, base.RunupWork(*(getattr(work, name)
+                                                  for name in base.RunupWork._fields)), *rest)
+        return run
+
+    base.KNOWN_HOOKS = tuple((tree_hook, with_base_work(base_kernel))
+                             for (tree_hook, _), (_, base_kernel)
                              in zip(tree.KNOWN_HOOKS, base.KNOWN_HOOKS, strict=True))
     return base
 

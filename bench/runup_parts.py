@@ -39,26 +39,20 @@ RPM = math.pi / 30.0
 
 
 @njit
-def _loop_sweep8(calls, work, zeta, sigma, outputs):
-    amplification = work.amplification
-    gains = work.gains
-    mesh_outputs = outputs[kernel.OUT_W:kernel.OUT_WV + 2]
+def _loop_sweep8(calls, modes, zeta, sigma):
     total = 0.0
     for _ in range(calls):
-        d, v = modal_update(amplification, gains, mesh_outputs, zeta, (
-            sigma[0], sigma[1], sigma[2], sigma[3], sigma[4], sigma[5], sigma[6], sigma[7]))
+        d, v = modal_update(modes, zeta, (sigma[0], sigma[1], sigma[2], sigma[3], sigma[4],
+                                          sigma[5], sigma[6], sigma[7]))
         total += d + v
     return total
 
 
 @njit
 def _loop_stationary(calls, modes, zeta):
-    amplification = modes[modal.MODE_A:modal.MODE_A + 2]
-    outputs = modes[modal.MODE_W:modal.MODE_WV + 2]
-    gains = modes[modal.MODE_G:]
     total = 0.0
     for _ in range(calls):
-        d, v = modal_update(amplification, gains, outputs, zeta, (1e-3, 2e-3, 3e-3, 4e-3))
+        d, v = modal_update(modes, zeta, (1e-3, 2e-3, 3e-3, 4e-3))
         total += d + v
     return total
 
@@ -109,8 +103,7 @@ def main():
     rigid = np.zeros((3, a["rigid_out"].size))
     parts = {
         "stationary sweep (4 inputs)": lambda n: _loop_stationary(n, modes, zeta),
-        "run-up sweep (8 inputs)": lambda n: _loop_sweep8(n, work, zeta, sigma,
-                                                         a["outputs"]),
+        "run-up sweep (8 inputs)": lambda n: _loop_sweep8(n, work.modes, zeta, sigma),
         "segment coefficients": lambda n: _loop_segment(
             n, h, a["eigenvalues"], a["eigenvalue_slope"], a["psi"], a["outputs"],
             a["rigid_gain"], a["rigid_out"], a["record_rigid"], work),

@@ -113,12 +113,9 @@ def band_plan(problem, options, band_speed: float, first_dt: float) -> BandPlan:
 
 def segment_coefficients(bp: BandPlan, h: float, shift: float, n_dof: int):
     """The kernel's per-segment coefficients (``kernels.runup.RunupWork``) at h, shift."""
-    n_modes = bp.basis.weights.size
     n_in = bp.inputs.shape[0]
-    work = _kernel.RunupWork(np.zeros((2, n_modes)), np.zeros((2, n_modes)),
-                             np.zeros((2 * n_in, n_modes)), np.zeros((2 + n_dof, n_in)),
-                             np.zeros((2, n_modes)))
     a = bp.model_arrays
+    work = _kernel.runup_work(a["outputs"], n_in, n_dof)
     _kernel.segment_coefficients(h, shift, a["eigenvalues"], a["eigenvalue_slope"], a["psi"],
                                  a["outputs"], a["rigid_gain"], a["rigid_out"],
                                  a["record_rigid"], work.amplification, work.gain, work.gains,

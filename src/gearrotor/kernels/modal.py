@@ -26,14 +26,14 @@ from numba import njit
 
 from gearrotor.kernels import common
 from gearrotor.kernels import layout as L
-from gearrotor.kernels.modal_update import modal_update
+from gearrotor.kernels.modal_update import ROW_A, ROW_G, ROW_W, ROW_WV, modal_update
 
-# rows of ModalModel.modes: one contiguous table (fewer arguments and runtime alias checks
-# than eighteen row arrays); the per-mode update reads it as three row blocks: A; W, WV; G
-MODE_A = 0  #: re, im of A_i
-MODE_W = 2  #: re, im of the deflection weights (2 for a conjugate pair, 1 for a real mode)
-MODE_WV = 4  #: re, im of the deflection-rate weights
-MODE_G = 6  #: re, im of G_0 (input along w), then G_k at MODE_G + 2 k (zero rows if unused)
+# rows of ModalModel.modes: the table of the per-mode update (one contiguous table, so that
+# the update takes two arrays, the table and zeta, instead of eighteen rows)
+MODE_A = ROW_A  #: re, im of A_i
+MODE_W = ROW_W  #: re, im of the deflection weights (2 for a conjugate pair, 1 for a real mode)
+MODE_WV = ROW_WV  #: re, im of the deflection-rate weights
+MODE_G = ROW_G  #: re, im of G_0 (input along w), then G_k at MODE_G + 2 k (zero rows if unused)
 # rows of ModalModel.harmonic_coef / harmonic_mean
 HROW_DEFLECTION = 0
 HROW_RATE = 1
@@ -168,10 +168,7 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
      hook_tables, sc, counters, hook_state, work, status, status_value,
      section_next) = common.shared_arrays(model, state, out)
     h, k_ref, bound, nominal_backlash, n_phase, every = common.step_constants(ints, reals)
-    modes = model.modes  # its rows as the three views of the per-mode update
-    amplification = modes[MODE_A:MODE_A + 2]
-    outputs = modes[MODE_W:MODE_WV + 2]
-    gains = modes[MODE_G:]
+    modes = model.modes
     rigid_gain = model.rigid_gain
     rigid_out = model.rigid_out
     harmonic_coef = model.harmonic_coef
@@ -216,12 +213,12 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
                  nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
             # linear part: one pass over the modes, driven by the inputs of step n
             if friction_inputs == 0:
-                dsum, vsum = modal_update(amplification, gains, outputs, zeta, (sig0,))
+                dsum, vsum = modal_update(modes, zeta, (sig0,))
             elif friction_inputs == 3:
-                dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
+                dsum, vsum = modal_update(modes, zeta, (
                     sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2]))
             else:
-                dsum, vsum = modal_update(amplification, gains, outputs, zeta, (
+                dsum, vsum = modal_update(modes, zeta, (
                     sig0, sigma_friction[0], sigma_friction[1], sigma_friction[2],
                     sigma_friction[3]))
             common.step_counters(counters, harmonic_index)

@@ -14,6 +14,12 @@ beta = 1/4, on the first-order form; see the module docstrings of both kernels).
 
 from numba import njit
 
+# rows of the table of the update (float64[ROW_G + 2 n_in, n_modes]; re, im row pairs)
+ROW_A = 0  #: re, im of A_i
+ROW_W = 2  #: re, im of the deflection weights W_i (2 for a conjugate pair, 1 for a real mode)
+ROW_WV = 4  #: re, im of the deflection-rate weights WV_i
+ROW_G = 6  #: re, im of G_0, then of G_m at ROW_G + 2 m
+
 
 # Compiled with fastmath 'reassoc' and 'contract' only: 'reassoc' lets the two reductions
 # vectorise (it only reorders the sums), 'contract' fuses a * b + c into one FMA (one
@@ -26,20 +32,19 @@ from numba import njit
 # tuple length, so the loop over the inputs has a compile-time trip count and is unrolled
 # into one fused pass over the modes that vectorises across the modes (a loop over an input
 # array of run-time length does not: ``kernels.runup._sweep_inputs`` takes one pass per
-# input instead).
+# input instead).  One table for all rows: with the rows of A, G and W, WV as three views
+# (four arrays with zeta) LLVM ran out of registers for the row pointers with five and eight
+# inputs (5-8 % slower than the functions this one replaced, bench/runup_parts.py).
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def modal_update(amplification, gains, outputs, zeta, inputs):
+def modal_update(table, zeta, inputs):
     """zeta <- A zeta + sum_m G_m sigma_m; return Re(W . zeta), Re(WV . zeta) of the new zeta.
 
     Parameters
     ----------
-    amplification : float64[2, n_modes]
-        Re and Im rows of A_i [-].
-    gains : float64[>= 2 len(inputs), n_modes]
-        Re and Im rows of G_m at rows 2 m and 2 m + 1 [per unit of sigma_m].
-    outputs : float64[4, n_modes]
-        Re and Im rows of the deflection weights W_i, then of the rate weights WV_i
-        [m per unit of zeta, m/s per unit of zeta].
+    table : float64[>= ROW_G + 2 len(inputs), n_modes]
+        Re and Im rows of A_i [-] (ROW_A), of the deflection weights W_i [m per unit of
+        zeta] (ROW_W), of the rate weights WV_i [m/s per unit of zeta] (ROW_WV) and of the
+        gains G_m [per unit of sigma_m] (ROW_G + 2 m).
     zeta : float64[2, n_modes]
         Re and Im rows of the modal coordinates, updated in place.
     inputs : UniTuple(float64, n_in)
@@ -62,13 +67,13 @@ def modal_update(amplification, gains, outputs, zeta, inputs):
     for i in range(zeta.shape[1]):
         zr = zeta[0, i]
         zi = zeta[1, i]
-        nr = amplification[0, i] * zr - amplification[1, i] * zi
-        ni = amplification[0, i] * zi + amplification[1, i] * zr
+        nr = table[ROW_A, i] * zr - table[ROW_A + 1, i] * zi
+        ni = table[ROW_A, i] * zi + table[ROW_A + 1, i] * zr
         for m in range(len(inputs)):
-            nr += gains[2 * m, i] * inputs[m]
-            ni += gains[2 * m + 1, i] * inputs[m]
+            nr += table[ROW_G + 2 * m, i] * inputs[m]
+            ni += table[ROW_G + 2 * m + 1, i] * inputs[m]
         zeta[0, i] = nr
         zeta[1, i] = ni
-        dsum += outputs[0, i] * nr - outputs[1, i] * ni
-        vsum += outputs[2, i] * nr - outputs[3, i] * ni
+        dsum += table[ROW_W, i] * nr - table[ROW_W + 1, i] * ni
+        vsum += table[ROW_WV, i] * nr - table[ROW_WV + 1, i] * ni
     return dsum, vsum

@@ -54,7 +54,7 @@ from gearrotor.kernels.layout import (
     STATUS_N_RECORDED,
     STATUS_STEP,
 )
-from gearrotor.kernels.modal_update import modal_update
+from gearrotor.kernels.modal_update import ROW_A, ROW_G, ROW_W, ROW_WV, modal_update
 from gearrotor.kernels.tribology import coupling_tribology
 
 # forcing kinds of a real forcing input (RunupModel.forcing_spec[:, 1])
@@ -117,13 +117,27 @@ class RunupState(NamedTuple):
 
 
 class RunupWork(NamedTuple):
-    """Per-segment coefficients (scratch, rebuilt at every segment start)."""
+    """Per-segment coefficients (scratch, rebuilt at every segment start; see runup_work)."""
 
-    amplification: np.ndarray  #: float64[2, n_modes]: A_i
+    modes: np.ndarray  #: float64[ROW_G + 2 n_in, n_modes]: the table of modal_update
+    amplification: np.ndarray  #: float64[2, n_modes]: A_i (a view of modes)
     gain: np.ndarray  #: float64[2, n_modes]: B_i
-    gains: np.ndarray  #: float64[2 n_in, n_modes]: G_m = (A + 1) B psi_m
+    gains: np.ndarray  #: float64[2 n_in, n_modes]: G_m = (A + 1) B psi_m (a view of modes)
     chi: np.ndarray  #: float64[2 + n_dof, n_in]: instantaneous gains of delta, rate, dofs
     inputs: np.ndarray  #: float64[2, n_modes]: sum_m psi_m sigma_m (segment change)
+
+
+def runup_work(outputs, n_in: int, n_dof: int) -> RunupWork:
+    """The scratch of a band: the W, WV rows of ``outputs`` copied into the update's table.
+
+    A_i and G_m are written by :func:`segment_coefficients` into views of the same table, so
+    that the per-mode update (``kernels.modal_update``) reads one array.
+    """
+    n_modes = outputs.shape[1]
+    modes = np.zeros((ROW_G + 2 * n_in, n_modes))
+    modes[ROW_W:ROW_WV + 2] = outputs[OUT_W:OUT_WV + 2]
+    return RunupWork(modes, modes[ROW_A:ROW_A + 2], np.zeros((2, n_modes)), modes[ROW_G:],
+                     np.zeros((2 + n_dof, n_in)), np.zeros((2, n_modes)))
 
 
 @njit(cache=True, inline="always")
@@ -317,7 +331,6 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     slope = model.eigenvalue_slope
     psi = model.psi
     outputs = model.outputs
-    mesh_outputs = outputs[OUT_W:OUT_WV + 2]  # W, WV rows of the per-mode update
     rigid_gain = model.rigid_gain
     rigid_out = model.rigid_out
     rigid_mean = model.rigid_mean
@@ -336,7 +349,7 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
     hook_params = model.hook_params
     hook_tables = model.hook_tables
     zeta, rigid, sc, sigma, counters, hook_state, scratch = state
-    amplification, gain, gains, chi, inputs = work
+    modes, amplification, gain, gains, chi, inputs = work
     k_ref = reals[REAL_K_REF]
     bound = reals[REAL_MAX_DEFLECTION]
     nominal_backlash = reals[REAL_NOMINAL_BACKLASH]
@@ -384,7 +397,7 @@ def _runup_body(hook, model, state, work, records, status, status_value, n_steps
             hook(sc[STATE_TOOTH_FORCE], sc[STATE_DEFLECTION], sc[STATE_DEFLECTION_RATE], j1,
                  nominal_backlash, hook_params, hook_tables, hook_state, hook_new, cpl_new)
             if n_in == 8:  # three friction directions and the unbalance of both rotors
-                dsum, vsum = modal_update(amplification, gains, mesh_outputs, zeta, (
+                dsum, vsum = modal_update(modes, zeta, (
                     sigma[0], sigma[1], sigma[2], sigma[3], sigma[4], sigma[5], sigma[6],
                     sigma[7]))
             else:
