@@ -1,7 +1,8 @@
 """Fast paths of the modal kernel against the plain paths and the NumPy reference.
 
 The modal kernel has one sweep per number of friction inputs (none, up to three, up to
-MAX_FUSED_FRICTION), compiled with fastmath 'reassoc' and 'contract' (FMA): the engine picks
+MAX_FUSED_FRICTION: kernels.modal_update compiled for 1, 4 and 5 inputs, and for the run-up
+kernel's 8), compiled with fastmath 'reassoc' and 'contract' (FMA): the engine picks
 the three-input kernel for problems with at most three friction directions (the gear-rotor
 models have exactly three).  Each path must equal the NumPy reference to 1e-9 relative (the
 engine's tolerance, tests/test_kernel.py), and the three-input kernel must equal the
@@ -18,6 +19,7 @@ from gearrotor.integrate import eigenbasis as eigen
 from gearrotor.integrate.recording import Schedule
 from gearrotor.integrate.synthetic import synthetic_geared_problem
 from gearrotor.kernels.modal import MAX_FUSED_FRICTION
+from gearrotor.kernels.modal_update import ROW_A, ROW_G, ROW_W, ROW_WV, modal_update
 from gearrotor.kernels.specialize import kernel_set
 
 N_STEPS = 2000
@@ -98,3 +100,29 @@ def test_three_input_sweep_equals_four_input_sweep():
     assert np.max(np.abs(z3 - z4)) <= 1e-12 * np.max(np.abs(z4))
     scale = np.max(np.abs(r4), axis=1, keepdims=True)
     assert np.max(np.abs(r3 - r4) / np.where(scale > 0, scale, 1.0)) <= 1e-12
+
+
+@pytest.mark.parametrize("n_in", [1, 4, 5, 8])
+def test_modal_update_equals_complex_arithmetic(n_in):
+    """One step of modal_update == zeta <- A zeta + sum_m G_m sigma_m in complex NumPy.
+
+    Random table (|A| < 1, as for damped modes) and inputs of 1, 4, 5 and 8 entries (the
+    modal kernel's three versions and the run-up's): FMA and the reordered sums of
+    'reassoc' differ from NumPy's order by a few ulp of the terms, so 1e-12 relative to the
+    largest term; d and v are the real parts of W . zeta and WV . zeta of the new zeta.
+    """
+    rng = np.random.default_rng(n_in)
+    n_modes = 37  # not a multiple of the vector width: the scalar remainder is covered
+    table = rng.normal(size=(ROW_G + 2 * n_in, n_modes))
+    table[ROW_A:ROW_A + 2] *= 0.6
+    zeta = rng.normal(size=(2, n_modes))
+    sigma = rng.normal(size=n_in)
+    pair = lambda row: table[row] + 1j * table[row + 1]  # noqa: E731
+    expected = pair(ROW_A) * (zeta[0] + 1j * zeta[1])
+    for m in range(n_in):
+        expected = expected + pair(ROW_G + 2 * m) * sigma[m]
+    d, v = modal_update(table, zeta, tuple(float(s) for s in sigma))
+    scale = np.max(np.abs(expected))
+    assert np.max(np.abs(zeta[0] + 1j * zeta[1] - expected)) <= 1e-12 * scale
+    assert abs(d - np.sum(pair(ROW_W) * expected).real) <= 1e-12 * scale * n_modes
+    assert abs(v - np.sum(pair(ROW_WV) * expected).real) <= 1e-12 * scale * n_modes

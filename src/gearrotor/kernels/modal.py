@@ -195,7 +195,9 @@ def _run_body(hook, model, state, out, n_steps, record_start, friction_inputs, f
     capacity = records.shape[1]
     # One record block for the initial state and every accepted step: with record_start
     # the first pass of the loop only records the initial state; every other pass takes
-    # one step and records its state when it is due.
+    # one step and records its state when it is due.  Measured as fast as the two written-
+    # out copies it replaced, where one helper called from both places made the loop
+    # 1.13-1.89x slower (bench/kernel_ab.py, docs/performance.md).
     unrecorded = record_start  # an accepted state (step counters[0]) not yet recorded
     step = 0
     while (step < n_steps or unrecorded) and code == L.CODE_OK:

@@ -33,8 +33,9 @@ ROW_G = 6  #: re, im of G_0, then of G_m at ROW_G + 2 m
 # into one fused pass over the modes that vectorises across the modes (a loop over an input
 # array of run-time length does not: ``kernels.runup._sweep_inputs`` takes one pass per
 # input instead).  One table for all rows: with the rows of A, G and W, WV as three views
-# (four arrays with zeta) LLVM ran out of registers for the row pointers with five and eight
-# inputs (5-8 % slower than the functions this one replaced, bench/runup_parts.py).
+# (four arrays with zeta) the loop with five and eight inputs shuffled the row pointers
+# between registers and was not interleaved (numba's inspect_asm), a few per cent slower
+# in isolation than the functions this one replaced (docs/performance.md).
 @njit(cache=True, fastmath={"reassoc", "contract"})
 def modal_update(table, zeta, inputs):
     """zeta <- A zeta + sum_m G_m sigma_m; return Re(W . zeta), Re(WV . zeta) of the new zeta.
