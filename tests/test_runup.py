@@ -7,7 +7,7 @@ torque fluctuation on rotor 1: every input path of the kernel is exercised in se
 
 import math
 import sys
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +18,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 from runup_toy import toy_problem  # noqa: E402
 
+from gearrotor.integrate.problem import MeshStructure  # noqa: E402
 from gearrotor.integrate.profile import SpeedProfile, linear_ramp, stepped_profile  # noqa: E402
 from gearrotor.integrate.runup import (  # noqa: E402
     RunupOptions,
@@ -28,6 +29,27 @@ from gearrotor.integrate.runup import (  # noqa: E402
     schedule,
 )
 from gearrotor.integrate.runup_bands import band_plan  # noqa: E402
+
+
+def test_stationary_problem_is_built_on_the_same_structure():
+    """RunupProblem and MeshOscillatorProblem declare the structure once (MeshStructure):
+    stationary() carries every one of its fields over, C + Omega G for the damping, and the
+    run-up problem is validated like the stationary one (exact: the same arrays)."""
+    problem = toy_problem(friction=True)
+    speed = 420.0
+    stationary = problem.stationary(speed, 1e-5)
+    for field in fields(MeshStructure):
+        if field.name not in ("damping", "coupling"):
+            np.testing.assert_array_equal(getattr(stationary, field.name),
+                                          getattr(problem, field.name), err_msg=field.name)
+    np.testing.assert_array_equal(stationary.damping,
+                                  problem.damping + speed * problem.gyroscopic)
+    assert stationary.coupling.function is problem.coupling.function
+    assert stationary.time_step == 1e-5 and stationary.n_friction == problem.n_friction == 3
+    with pytest.raises(ValueError, match="damping_mode"):
+        replace(problem, damping_mode="sometimes")
+    with pytest.raises(ValueError, match="friction_weights"):
+        replace(problem, friction_weights=np.zeros((2, problem.n_phase)))
 
 
 def test_ramp_angle_and_its_inverse():

@@ -89,14 +89,9 @@ def runup_problem(config: Config, system: GearRotorSystem, profile: SpeedProfile
     tribology = base.coupling.name.startswith("tribology")
     eta = gp.viscosity
     problem = RunupProblem(
-        mass=base.mass, damping=system.structural_damping, gyroscopic=system.gyroscopic,
-        stiffness=base.stiffness, mesh_direction=base.mesh_direction,
-        reference_stiffness=base.reference_stiffness, mesh_stiffness=base.mesh_stiffness,
-        mesh_damping=base.mesh_damping, half_backlash=base.half_backlash, profile=profile,
-        revolution_steps=z1 * n_phase, rotors=tuple(rotors), damping_mode=base.damping_mode,
-        mean_force=base.mean_force, friction_directions=base.friction_directions,
-        friction_weights=base.friction_weights, coupling=base.coupling,
-        hook_speed_slots=SPEED_HEADER_SLOTS if tribology else (),
+        **(base.structure_fields() | {"damping": system.structural_damping}),
+        gyroscopic=system.gyroscopic, profile=profile, revolution_steps=z1 * n_phase,
+        rotors=tuple(rotors), hook_speed_slots=SPEED_HEADER_SLOTS if tribology else (),
         hook_speed_values=(lambda speeds: speed_header(speeds, eta)) if tribology else None,
     )
     return RunupSetup(problem=problem, stationary=gp, teeth=(z1, z2))

@@ -17,7 +17,7 @@ from gearrotor.integrate.engine import (
 )
 from gearrotor.integrate.errors import SimulationError, StaticEquilibriumError
 from gearrotor.integrate.newmark import MeshStepSolution, solve_mesh_step
-from gearrotor.integrate.problem import HarmonicForcing, MeshOscillatorProblem
+from gearrotor.integrate.problem import HarmonicForcing, MeshOscillatorProblem, MeshStructure
 from gearrotor.integrate.recording import IntegrationResult, Recording, RunDiagnostics, Samples
 from gearrotor.integrate.state import (
     MeshState,
@@ -29,6 +29,7 @@ from gearrotor.integrate.statics import static_equilibrium
 
 __all__ = [
     "METHODS", "CouplingHook", "HarmonicForcing", "IntegrationResult", "MeshOscillatorProblem",
+    "MeshStructure",
     "MeshState", "MeshStepSolution", "PreparedProblem", "Recording", "RunDiagnostics",
     "Samples", "SimulationError", "StaticEquilibriumError", "VectorAdvance", "advance",
     "constant_friction",

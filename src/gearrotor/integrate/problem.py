@@ -10,7 +10,7 @@ See docs/numerics.md.
 """
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import Literal
 
 import numpy as np
@@ -62,9 +62,20 @@ class HarmonicForcing:
         object.__setattr__(self, "period_steps", period)
 
 
+def _finite(problem, name):
+    value = float(getattr(problem, name))
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value}")
+    object.__setattr__(problem, name, value)
+
+
 @dataclass(frozen=True, eq=False, kw_only=True)
-class MeshOscillatorProblem:
-    """Linear structure + one backlash element + friction directions, on a fixed step grid.
+class MeshStructure:
+    """The linear structure and its one backlash element with friction directions.
+
+    What the stationary problem (:class:`MeshOscillatorProblem`) and the run-up
+    (:class:`gearrotor.integrate.runup.RunupProblem`) share; each adds its own time grid and
+    forcing.
 
     Parameters
     ----------
@@ -81,24 +92,14 @@ class MeshOscillatorProblem:
         Nominal dead-zone half-width b [m] (the hook returns the effective b_eff).
     damping_mode
         ``"always"``: P = k f + c delta'; ``"contact_only"``: c delta' only when |delta| > b.
-    time_step
-        dt = T_mesh / N_phase [s].
     mean_force
         f0 [N]; zero if omitted.
-    harmonics
-        Harmonic forcing terms.
     friction_directions
         g_k, shape (n_friction, n) [-]; the force on the DOFs is -P a_k g_k.
     friction_weights
         Geometric weight tables, shape (n_friction, N_phase), handed to the hook [-].
     coupling
         Coupling hook (``no_coupling()``, ``constant_friction(mu)`` or a custom one).
-    coupling_mode
-        ``"lagged"`` (hook from the previous step) or ``"fixed_point"`` (iterated).
-    newmark_gamma, newmark_beta
-        Newmark parameters; the modal kernel needs 1/2 and 1/4 (others run dense).
-    fixed_point_rtol, fixed_point_atol, fixed_point_max_iterations
-        Convergence test |P_i - P_(i-1)| <= atol + rtol |P_i| of the fixed-point coupling.
     """
 
     mass: np.ndarray
@@ -109,19 +110,11 @@ class MeshOscillatorProblem:
     mesh_stiffness: np.ndarray
     mesh_damping: np.ndarray
     half_backlash: float
-    time_step: float
     damping_mode: DampingMode = "always"
     mean_force: np.ndarray | None = None
-    harmonics: tuple[HarmonicForcing, ...] = ()
     friction_directions: np.ndarray | None = None
     friction_weights: np.ndarray | None = None
     coupling: CouplingHook = field(default_factory=no_coupling)
-    coupling_mode: CouplingMode = "lagged"
-    newmark_gamma: float = 0.5
-    newmark_beta: float = 0.25
-    fixed_point_rtol: float = 1e-10
-    fixed_point_atol: float = 0.0
-    fixed_point_max_iterations: int = 50
 
     def __post_init__(self):
         mass = np.asarray(self.mass, dtype=float)
@@ -164,41 +157,21 @@ class MeshOscillatorProblem:
             )
         put(self, "friction_weights",
             real_array(weights, name="friction_weights", shape=(n_friction, n_phase)))
-        harmonics = tuple(self.harmonics)
-        for i, harmonic in enumerate(harmonics):
-            if not isinstance(harmonic, HarmonicForcing):
-                raise TypeError(f"harmonics[{i}] must be a HarmonicForcing, got {harmonic!r}")
-            if harmonic.amplitude.shape != (n,):
-                raise ValueError(
-                    f"harmonics[{i}].amplitude must have shape ({n},), "
-                    f"got {harmonic.amplitude.shape}"
-                )
-        put(self, "harmonics", harmonics)
         _choice(self.damping_mode, name="damping_mode", allowed=DAMPING_MODES)
-        _choice(self.coupling_mode, name="coupling_mode", allowed=COUPLING_MODES)
         if not isinstance(self.coupling, CouplingHook):
             raise TypeError(
                 "coupling must be a CouplingHook (no_coupling(), constant_friction(mu) or "
                 f"CouplingHook(function=...)), got {self.coupling!r}"
             )
-        for name in ("reference_stiffness", "half_backlash", "time_step"):
-            value = float(getattr(self, name))
-            if not math.isfinite(value):
-                raise ValueError(f"{name} must be finite, got {value}")
-            put(self, name, value)
-        if self.time_step <= 0.0:
-            raise ValueError(f"time_step must be > 0 s, got {self.time_step}")
+        _finite(self, "reference_stiffness")
+        _finite(self, "half_backlash")
         if self.half_backlash < 0.0:
             raise ValueError(f"half_backlash must be >= 0 m, got {self.half_backlash}")
-        if not (0.0 < self.newmark_beta and 0.0 < self.newmark_gamma):
-            raise ValueError(
-                f"newmark_gamma and newmark_beta must be > 0, got gamma={self.newmark_gamma}, "
-                f"beta={self.newmark_beta}; use gamma=0.5, beta=0.25 (average acceleration)"
-            )
-        if int(self.fixed_point_max_iterations) < 1:
-            raise ValueError("fixed_point_max_iterations must be >= 1")
 
-    # -- derived sizes ---------------------------------------------------------------------
+    def structure_fields(self) -> dict:
+        """The fields declared here, by name (to build another problem on this structure)."""
+        return {f.name: getattr(self, f.name) for f in fields(MeshStructure)}
+
     @property
     def n_dofs(self):
         """Number of DOFs n."""
@@ -213,6 +186,61 @@ class MeshOscillatorProblem:
     def n_friction(self):
         """Number of friction directions g_k."""
         return self.friction_directions.shape[0]
+
+
+@dataclass(frozen=True, eq=False, kw_only=True)
+class MeshOscillatorProblem(MeshStructure):
+    """Linear structure + one backlash element + friction directions, on a fixed step grid.
+
+    The fields of :class:`MeshStructure` (the structure and its mesh element), and:
+
+    Parameters
+    ----------
+    time_step
+        dt = T_mesh / N_phase [s].
+    harmonics
+        Harmonic forcing terms.
+    coupling_mode
+        ``"lagged"`` (hook from the previous step) or ``"fixed_point"`` (iterated).
+    newmark_gamma, newmark_beta
+        Newmark parameters; the modal kernel needs 1/2 and 1/4 (others run dense).
+    fixed_point_rtol, fixed_point_atol, fixed_point_max_iterations
+        Convergence test |P_i - P_(i-1)| <= atol + rtol |P_i| of the fixed-point coupling.
+    """
+
+    time_step: float
+    harmonics: tuple[HarmonicForcing, ...] = ()
+    coupling_mode: CouplingMode = "lagged"
+    newmark_gamma: float = 0.5
+    newmark_beta: float = 0.25
+    fixed_point_rtol: float = 1e-10
+    fixed_point_atol: float = 0.0
+    fixed_point_max_iterations: int = 50
+
+    def __post_init__(self):
+        super().__post_init__()
+        n = self.n_dofs
+        harmonics = tuple(self.harmonics)
+        for i, harmonic in enumerate(harmonics):
+            if not isinstance(harmonic, HarmonicForcing):
+                raise TypeError(f"harmonics[{i}] must be a HarmonicForcing, got {harmonic!r}")
+            if harmonic.amplitude.shape != (n,):
+                raise ValueError(
+                    f"harmonics[{i}].amplitude must have shape ({n},), "
+                    f"got {harmonic.amplitude.shape}"
+                )
+        object.__setattr__(self, "harmonics", harmonics)
+        _choice(self.coupling_mode, name="coupling_mode", allowed=COUPLING_MODES)
+        _finite(self, "time_step")
+        if self.time_step <= 0.0:
+            raise ValueError(f"time_step must be > 0 s, got {self.time_step}")
+        if not (0.0 < self.newmark_beta and 0.0 < self.newmark_gamma):
+            raise ValueError(
+                f"newmark_gamma and newmark_beta must be > 0, got gamma={self.newmark_gamma}, "
+                f"beta={self.newmark_beta}; use gamma=0.5, beta=0.25 (average acceleration)"
+            )
+        if int(self.fixed_point_max_iterations) < 1:
+            raise ValueError("fixed_point_max_iterations must be >= 1")
 
     @property
     def is_trapezoidal(self):

@@ -34,13 +34,13 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from gearrotor.integrate.coupling import CouplingHook, no_coupling
+from gearrotor.integrate.coupling import CouplingHook
 from gearrotor.integrate.errors import SimulationError
-from gearrotor.integrate.problem import MeshOscillatorProblem
+from gearrotor.integrate.problem import MeshOscillatorProblem, MeshStructure
 from gearrotor.integrate.profile import SpeedProfile
 from gearrotor.integrate.runup_bands import (
     UPDATES,
@@ -94,35 +94,23 @@ class RotorForcing:
                              f"{self.speed_ratio!r}, {self.revolution_steps!r}")
 
 
-@dataclass(frozen=True)
-class RunupProblem:
+@dataclass(frozen=True, eq=False, kw_only=True)
+class RunupProblem(MeshStructure):
     """The non-stationary problem: linear part, mesh element, forcing and speed profile.
 
-    ``damping`` is C without the gyroscopic part; ``gyroscopic`` is G per unit speed of
-    rotor 1 [N s^2/m] (C + Omega_1 G).  ``hook_speed_slots`` are entries of the coupling's
-    ``params`` that depend on the speed; ``hook_speed_values(speeds)`` returns them
-    (shape (len(speeds), len(slots))) for speeds [rad/s].  The other fields are those of
-    :class:`~gearrotor.integrate.MeshOscillatorProblem`; the steps per mesh period are the
-    length of the phase tables.
+    The fields of :class:`~gearrotor.integrate.problem.MeshStructure` (``damping`` is C
+    without the gyroscopic part; the steps per mesh period are the length of the phase
+    tables), and ``gyroscopic``, G per unit speed of rotor 1 [N s^2/m] (C + Omega_1 G);
+    ``profile``, the speed of rotor 1; ``revolution_steps``, the steps per revolution of
+    rotor 1; ``rotors``, the forcing of each rotor.  ``hook_speed_slots`` are entries of the
+    coupling's ``params`` that depend on the speed; ``hook_speed_values(speeds)`` returns
+    them (shape (len(speeds), len(slots))) for speeds [rad/s].
     """
 
-    mass: np.ndarray
-    damping: np.ndarray
     gyroscopic: np.ndarray
-    stiffness: np.ndarray
-    mesh_direction: np.ndarray
-    reference_stiffness: float
-    mesh_stiffness: np.ndarray
-    mesh_damping: np.ndarray
-    half_backlash: float
     profile: SpeedProfile
-    revolution_steps: int  #: steps per revolution of rotor 1
+    revolution_steps: int
     rotors: tuple[RotorForcing, ...] = ()
-    damping_mode: str = "always"
-    mean_force: np.ndarray | None = None
-    friction_directions: np.ndarray | None = None
-    friction_weights: np.ndarray | None = None
-    coupling: CouplingHook = field(default_factory=no_coupling)
     hook_speed_slots: tuple[int, ...] = ()
     hook_speed_values: Callable | None = None
 
@@ -135,17 +123,9 @@ class RunupProblem:
             coupling = CouplingHook(function=coupling.function, params=params,
                                     initial_state=coupling.initial_state, name=coupling.name)
         return MeshOscillatorProblem(
-            mass=self.mass, damping=self.damping + speed * self.gyroscopic,
-            stiffness=self.stiffness, mesh_direction=self.mesh_direction,
-            reference_stiffness=self.reference_stiffness, mesh_stiffness=self.mesh_stiffness,
-            mesh_damping=self.mesh_damping, half_backlash=self.half_backlash,
-            time_step=time_step, damping_mode=self.damping_mode, mean_force=self.mean_force,
-            friction_directions=self.friction_directions,
-            friction_weights=self.friction_weights, coupling=coupling)
-
-    @property
-    def n_phase(self) -> int:
-        return int(np.asarray(self.mesh_stiffness).size)
+            **(self.structure_fields()
+               | {"damping": self.damping + speed * self.gyroscopic, "coupling": coupling}),
+            time_step=time_step)
 
     @property
     def step_angle(self) -> float:
@@ -328,7 +308,7 @@ def initial_runup_state(problem: RunupProblem, options: RunupOptions) -> MeshSta
 
 def _sigma_nonlinear(problem, state):
     delta = float(problem.mesh_direction @ state.displacement)
-    n_f = 0 if problem.friction_directions is None else problem.friction_directions.shape[0]
+    n_f = problem.n_friction
     sig = np.empty(1 + n_f)
     sig[0] = -(state.tooth_force - problem.reference_stiffness * delta)
     sig[1:] = -np.asarray(state.coupling[3:3 + n_f]) * state.tooth_force
@@ -421,7 +401,7 @@ def _run_kernel(problem, options, sched, state, total, progress):
 
     dofs = np.asarray(options.record_dofs, dtype=np.int64)
     spec, _ = forcing_layout(problem)
-    n_f = 0 if problem.friction_directions is None else problem.friction_directions.shape[0]
+    n_f = problem.n_friction
     ints = np.zeros(L.N_INTS, dtype=np.int64)
     ints[L.INT_N_PHASE] = problem.n_phase
     ints[L.INT_CONTACT_ONLY] = int(problem.damping_mode == "contact_only")
@@ -432,8 +412,7 @@ def _run_kernel(problem, options, sched, state, total, progress):
     reals[L.REAL_NOMINAL_BACKLASH] = problem.half_backlash
     phase_tables = np.ascontiguousarray(np.vstack([problem.mesh_stiffness,
                                                    problem.mesh_damping]), dtype=float)
-    hook_tables = (np.zeros((0, problem.n_phase)) if problem.friction_weights is None
-                   else np.ascontiguousarray(problem.friction_weights, dtype=float))
+    hook_tables = problem.friction_weights
     hook_params = np.array(problem.coupling.params, dtype=float)
     f_index = np.zeros((len(problem.rotors), 2), dtype=np.int64)
     offset = 0

@@ -44,12 +44,10 @@ def run_reference(problem, options, sched, state, total, progress):
     inverse_mass = np.linalg.inv(M)
     w = problem.mesh_direction
     k_ref = problem.reference_stiffness
-    f0 = np.zeros(n_dof) if problem.mean_force is None else problem.mean_force
-    g = (np.zeros((0, n_dof)) if problem.friction_directions is None
-         else problem.friction_directions)
-    n_f = g.shape[0]
-    tables = (np.zeros((0, problem.n_phase)) if problem.friction_weights is None
-              else np.ascontiguousarray(problem.friction_weights, dtype=float))
+    f0 = problem.mean_force
+    g = problem.friction_directions
+    n_f = problem.n_friction
+    tables = problem.friction_weights
     contact_only = problem.damping_mode == "contact_only"
     params = np.array(problem.coupling.params)
     bound = _bound(problem, options, state)
