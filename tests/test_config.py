@@ -215,7 +215,10 @@ BAD = [
     ("gear.helix_angel", "13 deg", ["unknown key 'gear.helix_angel'",
                                     "did you mean 'helix_angle'"]),
     ("operatng", {}, ["unknown key 'operatng'", "did you mean 'operating'"]),
-    ("rotor1.bearings[0].kxxx", 1.0, ["rotor1.bearings[0].kxxx", "did you mean 'kxx'"]),
+    ("rotor1.bearings[0].kxxx", 1.0, ["rotor1.bearings[0].kxxx", "did you mean 'kxx'",
+                                      # the node, then the film's coefficients
+                                      "[rotor1.bearings[0]] are: node, kxx, kyy, cxx, cyy, "
+                                      "kxy, kyx, cxy, cyx ("]),
     ("lubricant.viscosity", "30 mm", ["lubricant.viscosity", '"30 mm"', "viscosity", '"30 cP"']),
     ("operating.speed", "100 Hz", ["operating.speed", '"100 Hz"', "rev/s"]),
     ("operating.torque", DELETE, ["missing required key 'operating.torque'", '"5000 N m"']),

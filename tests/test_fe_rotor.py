@@ -498,7 +498,7 @@ def test_rigid_body_mode_counts_with_and_without_supports():
     """
     free, _, _ = stepped_rotor()
     assert count_zero_modes(free) == 5
-    bearings = [Bearing(node, 1.8e8, 1.74e8, 2.38e5, 2.34e5) for node in (4, 12)]
+    bearings = [Bearing(node, kxx=1.8e8, kyy=1.74e8, cxx=2.38e5, cyy=2.34e5) for node in (4, 12)]
     supported, _, _ = stepped_rotor(bearings=bearings)
     assert count_zero_modes(supported) == 1
     held, _, _ = stepped_rotor(bearings=bearings, torsional_supports=[TorsionalSupport(1, 1e6)])
@@ -507,7 +507,7 @@ def test_rigid_body_mode_counts_with_and_without_supports():
 
 def test_assembled_matrices_are_symmetric_and_gyroscopic_skew():
     """Assembly preserves symmetry (M, K, C) and skew-symmetry (G), exactly."""
-    bearings = [Bearing(node, 1.8e8, 1.74e8, 2.38e5, 2.34e5) for node in (4, 12)]
+    bearings = [Bearing(node, kxx=1.8e8, kyy=1.74e8, cxx=2.38e5, cyy=2.34e5) for node in (4, 12)]
     rotor, _, _ = stepped_rotor(bearings=bearings)
     for matrix in (rotor.mass, rotor.stiffness, rotor.damping):
         np.testing.assert_array_equal(matrix, matrix.T)
@@ -550,7 +550,8 @@ def test_rigid_rotor_on_anisotropic_bearings():
     rotor = assemble_rotor(
         [ShaftSection(length, diameter, elements=4)],
         youngs_modulus=1e6 * YOUNGS, shear_modulus=1e6 * SHEAR, density=DENSITY,
-        bearings=[Bearing(1, kxx, kyy, 0.0, 0.0), Bearing(5, kxx, kyy, 0.0, 0.0)],
+        bearings=[Bearing(1, kxx=kxx, kyy=kyy, cxx=0.0, cyy=0.0),
+                  Bearing(5, kxx=kxx, kyy=kyy, cxx=0.0, cyy=0.0)],
     )
     keep = np.flatnonzero(rotor.dofmap.direction != "rz")
     mass, _, _, stiffness = reduce(rotor, keep)
@@ -584,7 +585,10 @@ def test_node_masses_are_half_elements_plus_disks():
         (lambda: ShaftSection(0.1, 0.05, elements=0), ValueError, "elements"),
         (lambda: ShaftSection(-0.1, 0.05), ValueError, "length"),
         (lambda: Disk(0, 1.0, 0.1, 0.1), ValueError, "node"),
-        (lambda: Bearing(1, -1.0, 1.0, 0.0, 0.0), ValueError, "kxx"),
+        (lambda: Bearing(1, kxx=-1.0, kyy=1.0, cxx=0.0, cyy=0.0), ValueError, "Bearing.kxx"),
+        (lambda: Bearing(0, kxx=1.0, kyy=1.0, cxx=0.0, cyy=0.0), ValueError, "Bearing.node"),
+        (lambda: Bearing(1, kxx=1.0, kyy=1.0, cxx=0.0, cyy=0.0, kyx=float("nan")), ValueError,
+         "Bearing.kyx must be a finite number"),
         (lambda: assemble_rotor([], **STEEL), ValueError, "sections"),
         (lambda: assemble_rotor([ShaftSection(0.1, 0.05)], **STEEL, disks=[Disk(3, 1, 0.1, 0.1)]),
          ValueError, r"1\.\.2"),
@@ -604,7 +608,7 @@ def test_invalid_assembly_inputs(build, error, message):
 def small_rotor(disk_node=3):
     return assemble_rotor([ShaftSection(0.3, 0.05, elements=2)], **STEEL,
                           disks=[Disk(disk_node, 15.0, 0.23, 0.12)],
-                          bearings=[Bearing(1, 1e8, 1e8, 0.0, 0.0)])
+                          bearings=[Bearing(1, kxx=1e8, kyy=1e8, cxx=0.0, cyy=0.0)])
 
 
 def test_combine_rotors_blocks_and_spin_ratio():

@@ -27,6 +27,7 @@ from gearrotor.fe.elements import (
     shaft_element_timoshenko,
     torsional_spring,
 )
+from gearrotor.tribology.journal_bearing import COEFFICIENT_NAMES, BearingCoefficients
 
 __all__ = [
     "ShaftSection",
@@ -201,36 +202,25 @@ class Disk:
 
 
 @dataclass(frozen=True)
-class Bearing:
+class Bearing(BearingCoefficients):
     """A linear bearing from a local node (1-based) to the ground (x, y only).
+
+    The oil film's coefficients of
+    :class:`~gearrotor.tribology.journal_bearing.BearingCoefficients` (keyword-only:
+    ``kxx``, ``kyy``, ``cxx``, ``cyy`` [N/m, N s/m], direct ones >= 0, and the cross terms
+    ``kxy``, ``kyx``, ``cxy``, ``cyx``, default 0) at a node:
+    ``Bearing(4, kxx=1.8e8, kyy=1.74e8, cxx=2.38e5, cyy=2.34e5)``.
 
     Parameters
     ----------
     {node}
-    kxx, kyy, kxy, kyx : float
-        Stiffness coefficients [N/m]; direct ones >= 0.
-    cxx, cyy, cxy, cyx : float
-        Damping coefficients [N s/m]; direct ones >= 0.
     """
 
     node: int
-    kxx: float
-    kyy: float
-    cxx: float
-    cyy: float
-    kxy: float = 0.0
-    kyx: float = 0.0
-    cxy: float = 0.0
-    cyx: float = 0.0
 
     def __post_init__(self) -> None:
         _node_number("Bearing", self.node)
-        for name in ("kxx", "kyy", "cxx", "cyy"):
-            _positive("Bearing", name, getattr(self, name), allow_zero=True)
-        for name in ("kxy", "kyx", "cxy", "cyx"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value):
-                raise ValueError(f"Bearing.{name} must be a finite number, got {value!r}")
+        super().__post_init__()
 
 
 @dataclass(frozen=True)
@@ -451,8 +441,8 @@ def assemble_rotor(
 
     if bearings:
         nodes = _point_nodes("Bearing", bearings, n_nodes)
-        names = ("kxx", "kyy", "cxx", "cyy", "kxy", "kyx", "cxy", "cyx")
-        support = linear_bearing(*([getattr(b, name) for b in bearings] for name in names))
+        support = linear_bearing(**{name: [getattr(b, name) for b in bearings]
+                                    for name in COEFFICIENT_NAMES})
         stiffness += scatter_element_matrices(support.stiffness, nodes, n_nodes)
         damping += scatter_element_matrices(support.damping, nodes, n_nodes)
 

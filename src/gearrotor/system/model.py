@@ -251,10 +251,7 @@ def _gear_body(
 def _assemble(rotor: RotorConfig, material, extra_disks: tuple[Disk, ...] = ()):
     disks = [Disk(d.node, d.mass, d.polar_inertia, d.diametral_inertia) for d in rotor.disks]
     disks.extend(extra_disks)
-    bearings = [
-        Bearing(b.node, b.kxx, b.kyy, b.cxx, b.cyy, b.kxy, b.kyx, b.cxy, b.cyx)
-        for b in rotor.bearings
-    ]
+    bearings = [Bearing(b.node, **b.coefficients()) for b in rotor.bearings]
     supports = () if rotor.drive is None else (
         TorsionalSupport(rotor.drive.node, rotor.drive.torsional_stiffness,
                          rotor.drive.torsional_damping),)

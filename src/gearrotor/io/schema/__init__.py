@@ -20,7 +20,7 @@ holds the valid choices of every option.  This module composes them into
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any
 
 from gearrotor.io.schema.gear import GearConfig, GearWheelConfig
@@ -132,9 +132,12 @@ class Config:
 
 # ------------------------------------------------------------------ key tree
 def _keys(cls: type, nested: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The keys of a table: the dataclass's fields; nested tables from ``nested``."""
+    """The keys of a table: the dataclass's fields, its own before those it inherits (a
+    bearing's node, then the coefficients of its film); nested tables from ``nested``."""
     nested = nested or {}
-    return {f.name: nested.get(f.name) for f in fields(cls) if f.name not in ("source", "raw")}
+    inherited = {f.name for base in cls.__mro__[1:] if is_dataclass(base) for f in fields(base)}
+    ordered = sorted(fields(cls), key=lambda f: f.name in inherited)
+    return {f.name: nested.get(f.name) for f in ordered if f.name not in ("source", "raw")}
 
 
 _ROTOR_KEYS = _keys(RotorConfig, {

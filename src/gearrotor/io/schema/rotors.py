@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from gearrotor.tribology.journal_bearing import BearingCoefficients
+
 
 @dataclass(frozen=True)
 class MaterialConfig:
@@ -73,33 +75,22 @@ class DiskConfig:
     diametral_inertia: float = 0.0
 
 
-@dataclass(frozen=True)
-class BearingConfig:
+@dataclass(frozen=True, kw_only=True)
+class BearingConfig(BearingCoefficients):
     """Linear bearing coefficients at a node (``rotorN.bearings``).
 
     Attributes
     ----------
     node : int
         Node on its rotor, 1..n_nodes, one bearing per node; required.
-    kxx, kyy : float
-        Direct stiffness [N/m], >= 0, required.
-    cxx, cyy : float
-        Direct damping [N s/m], >= 0, required.
-    kxy, kyx : float
-        Cross-coupled stiffness [N/m], any sign; default 0.
-    cxy, cyx : float
-        Cross-coupled damping [N s/m], any sign; default 0.
+    kxx, kyy, cxx, cyy, kxy, kyx, cxy, cyx : float
+        The oil film's coefficients,
+        :class:`~gearrotor.tribology.journal_bearing.BearingCoefficients`: the direct
+        stiffness [N/m] and damping [N s/m], >= 0, required; the cross-coupled ones, any
+        sign, default 0.
     """
 
     node: int
-    kxx: float
-    kyy: float
-    cxx: float
-    cyy: float
-    kxy: float = 0.0
-    kyx: float = 0.0
-    cxy: float = 0.0
-    cyx: float = 0.0
 
 
 @dataclass(frozen=True)
