@@ -114,13 +114,20 @@ class _Integrals(NamedTuple):
     moment_sum_wheel: np.ndarray  # Σ w sgn ρ2 μ [m^2]
     flash_temperature: np.ndarray
 
+    @classmethod
+    def unloaded(cls, n):
+        """The reductions of n unloaded states (w' = 0: h = +inf, the means, sums and
+        ΔT_fl 0), which both paths of :func:`_contact_integrals` fill for the loaded ones."""
+        return cls(np.full(n, np.inf), np.full(n, np.inf), *(np.zeros(n) for _ in range(6)))
+
 
 def _contact_integrals_compiled(phase_index, load_per_length, tables, parameters, options,
                                 scalars):
     """:func:`_contact_integrals` by the compiled loop of ``kernels.contact_integrals``."""
     from gearrotor.kernels.contact_integrals import contact_integrals
 
-    values = contact_integrals(
+    integrals = _Integrals.unloaded(phase_index.shape[0])
+    contact_integrals(
         np.ascontiguousarray(phase_index, dtype=np.int64),
         np.ascontiguousarray(load_per_length, dtype=float), tables.active,
         tables.film_coefficient, tables.friction_group_coefficient,
@@ -130,8 +137,9 @@ def _contact_integrals_compiled(phase_index, load_per_length, tables, parameters
         float(tables.film_coefficient_pitch), scalars.film, scalars.ehl, scalars.log_nu,
         scalars.flash, parameters.composite_roughness, parameters.boundary_friction,
         parameters.constant_friction, options.friction_model == "lubrication",
-        options.load_sharing == "paper", FILM_SHARE_FIT_FIRST_ZERO, XU_B2, XU_B4, XU_B5)
-    return _Integrals(*values)
+        options.load_sharing == "paper", FILM_SHARE_FIT_FIRST_ZERO, XU_B2, XU_B4, XU_B5,
+        integrals)
+    return integrals
 
 
 def _contact_integrals(phase_index, load_per_length, tables, parameters, options, scalars,
@@ -145,17 +153,14 @@ def _contact_integrals(phase_index, load_per_length, tables, parameters, options
         return _contact_integrals_compiled(phase_index, load_per_length, tables, parameters,
                                            options, scalars)
     n = phase_index.shape[0]
+    out = _Integrals.unloaded(n)
     loaded = load_per_length > 0.0
     w_safe = np.where(loaded, load_per_length, 1.0)
     film_scale = scalars.film * w_safe**-0.13
-    h_min = np.where(loaded, tables.film_coefficient_min[phase_index] * film_scale, np.inf)
-    h_pitch = np.where(loaded, tables.film_coefficient_pitch * film_scale, np.inf)
-    share = np.empty(n)
-    mu_mean = np.empty(n)
-    f_sum = np.empty(n)
-    m1 = np.empty(n)
-    m2 = np.empty(n)
-    flash = np.empty(n)
+    np.copyto(out.film_thickness, tables.film_coefficient_min[phase_index] * film_scale,
+              where=loaded)
+    np.copyto(out.film_thickness_pitch, tables.film_coefficient_pitch * film_scale,
+              where=loaded)
     chunk = max(1, _CHUNK_ELEMENTS // tables.n_points)
     length = tables.contact_length
     for start in range(0, n, chunk):
@@ -166,13 +171,13 @@ def _contact_integrals(phase_index, load_per_length, tables, parameters, options
         weight = tables.weight[j]
         total = length[j]
         inv = np.where(total > 0.0, 1.0 / np.where(total > 0.0, total, 1.0), 0.0)
-        share[sl] = np.einsum("ij,ij->i", weight, sc) * inv
-        mu_mean[sl] = np.einsum("ij,ij->i", weight, mu) * inv
-        f_sum[sl] = np.einsum("ij,ij->i", tables.weight_sign[j], mu)
-        m1[sl] = np.einsum("ij,ij->i", tables.weight_sign_arm_pinion[j], mu)
-        m2[sl] = np.einsum("ij,ij->i", tables.weight_sign_arm_wheel[j], mu)
-        flash[sl] = dt.max(axis=1)
-    return _Integrals(h_min, h_pitch, share, mu_mean, f_sum, m1, m2, flash)
+        out.asperity_load_share[sl] = np.einsum("ij,ij->i", weight, sc) * inv
+        out.friction_coefficient[sl] = np.einsum("ij,ij->i", weight, mu) * inv
+        out.friction_sum[sl] = np.einsum("ij,ij->i", tables.weight_sign[j], mu)
+        out.moment_sum_pinion[sl] = np.einsum("ij,ij->i", tables.weight_sign_arm_pinion[j], mu)
+        out.moment_sum_wheel[sl] = np.einsum("ij,ij->i", tables.weight_sign_arm_wheel[j], mu)
+        out.flash_temperature[sl] = dt.max(axis=1)
+    return out
 
 
 def _thermal_deformations(flash_temperature, parameters, options):

@@ -118,14 +118,15 @@ def contact_integrals(phase_index, load_per_length, active, film_coefficient, gr
                       weight_sign_arm_pinion, weight_sign_arm_wheel, contact_length,
                       film_coefficient_min, film_coefficient_pitch, film_scale, ehl_scale,
                       log_nu, flash_scale, roughness, boundary_friction, constant_friction,
-                      lubrication, paper, share_zero, xu_b2, xu_b4, xu_b5):
-    """The eight reductions of the module docstring for states i = 0..n-1.
+                      lubrication, paper, share_zero, xu_b2, xu_b4, xu_b5, out):
+    """The eight reductions of the module docstring for states i = 0..n-1, into ``out``.
 
     Per-point tables have shape (N, n_points), per-phase ones (N,); scalars as
-    ``steps._Scalars`` ((η0 Ω1)^0.7, Ω1^b6 (1e3 η0)^b7, log10(1e3 η0), Ω1^0.5).  Returns
-    (h_min, h_pitch, share_mean, mu_mean, friction_sum, moment_sum_pinion,
-    moment_sum_wheel, flash_max), arrays of shape (n,).  ΔT_fl ≥ 0, so the maximum over
-    the points starts from 0.
+    ``steps._Scalars`` ((η0 Ω1)^0.7, Ω1^b6 (1e3 η0)^b7, log10(1e3 η0), Ω1^0.5).  ``out``
+    holds (h_min, h_pitch, share_mean, mu_mean, friction_sum, moment_sum_pinion,
+    moment_sum_wheel, flash_max), arrays of shape (n,) as ``steps._Integrals.unloaded``
+    makes them (h = +inf, the others 0); the loaded states are written.  ΔT_fl ≥ 0, so the
+    maximum over the points starts from 0.
     """
     n = phase_index.shape[0]
     fit_numerator, fit_denominator = _fit_factors(film_coefficient, roughness)
@@ -137,14 +138,7 @@ def contact_integrals(phase_index, load_per_length, active, film_coefficient, gr
     group_coefficient, ehl_coefficient, flash_coefficient = packed[3], packed[4], packed[5]
     weight, weight_sign = packed[6], packed[7]
     weight_sign_arm_pinion, weight_sign_arm_wheel = packed[8], packed[9]
-    h_min = np.full(n, np.inf)
-    h_pitch = np.full(n, np.inf)
-    share_mean = np.zeros(n)
-    mu_mean = np.zeros(n)
-    f_sum = np.zeros(n)
-    m_pinion = np.zeros(n)
-    m_wheel = np.zeros(n)
-    flash_max = np.zeros(n)
+    h_min, h_pitch, share_mean, mu_mean, f_sum, m_pinion, m_wheel, flash_max = out
     for i in range(n):
         w = load_per_length[i]
         if not w > 0.0:
@@ -168,4 +162,3 @@ def contact_integrals(phase_index, load_per_length, active, film_coefficient, gr
         m_pinion[i] = mp
         m_wheel[i] = mw
         flash_max[i] = hottest
-    return h_min, h_pitch, share_mean, mu_mean, f_sum, m_pinion, m_wheel, flash_max
