@@ -281,6 +281,23 @@ def _commands():
     return main, click
 
 
+def test_every_command_is_made_by_the_one_decorator():
+    """`cli_common.command` registers every command: its argument first (CONFIG; the STORE
+    of `plot`, the one command without a configuration), --json the last option, and the
+    error handler around the function (so bad input exits 2 and, under --json, is JSON)."""
+    from gearrotor.cli_common import _handle_errors
+
+    main, click = _commands()
+    wrapper_code = _handle_errors(lambda: None).__code__
+    made = {}
+    for name, command in main.commands.items():
+        first, last = command.params[0], command.params[-1]
+        made[name] = (isinstance(first, click.Argument), first.name, last.opts,
+                      command.callback.__code__ is wrapper_code)
+    assert made == {name: (True, "store" if name == "plot" else "config", ["--json"], True)
+                    for name in main.commands}
+
+
 def test_every_command_takes_output_dir_and_json():
     """Every command has -o/--output (a directory) and --json."""
     main, click = _commands()

@@ -29,12 +29,10 @@ from gearrotor.cli_common import (
     RPM,
     UsageError,
     _emit,
-    _handle_errors,
     _load,
     check_sweep_size,
-    config_argument,
+    command,
     count_option,
-    json_option,
     main,
     operating_point_options,
     output_option,
@@ -70,14 +68,11 @@ def _si(speed, torque, viscosity) -> dict[str, float | None]:
             "viscosity": None if viscosity is None else viscosity * 1e-3}
 
 
-@main.command()
-@config_argument
+@command()
 @with_options(operating_point_options)
 @click.option("--periods", type=count_option(1, 1000), default=3, show_default=True,
               help="Mesh periods evaluated.")
 @output_option
-@json_option
-@_handle_errors
 def mesh(config: str, speed: float | None, torque: float | None, viscosity: float | None,
          periods: int, output: str | None, as_json: bool) -> None:
     """Quasi-static mesh analysis: every channel of the Fig. 5 loop over mesh periods."""
@@ -102,8 +97,7 @@ SIMULATE_STEM = "response"
 SIMULATE_DATASET = f"{SIMULATE_STEM}.nc"
 
 
-@main.command()
-@config_argument
+@command()
 @with_options(operating_point_options)
 @click.option("--periods", type=count_option(1), default=None,
               help="Mesh periods simulated in all (default: solver transient + record).")
@@ -114,8 +108,6 @@ SIMULATE_DATASET = f"{SIMULATE_STEM}.nc"
 @click.option("-o", "--output", "output", type=click.Path(file_okay=False), default=None,
               help=f"Directory: the dataset as DIR/{SIMULATE_DATASET} and the figures "
                    f"DIR/{SIMULATE_STEM}_*.png/svg (default: none, nothing is written).")
-@json_option
-@_handle_errors
 def simulate(config: str, speed, torque, viscosity, periods, record, steps_per_period,
              output, as_json: bool) -> None:
     """Time response at one operating point (Newmark, full mesh model).
@@ -188,8 +180,7 @@ def _write_response_figures(result, stem: Path) -> None:
 
 
 # ------------------------------------------------------------------------------- run
-@main.command()
-@config_argument
+@command()
 @output_option
 @click.option("--bifurcation-speeds", default="1000:20000:40", show_default=True,
               help="START:STOP:N in rpm for the bifurcation diagram ('' to skip it).")
@@ -197,8 +188,6 @@ def _write_response_figures(result, stem: Path) -> None:
               help="START:STOP:N in rpm for the operating map at 30 cP ('' to skip it).")
 @click.option("--map-torques", default="2500:7500:3", show_default=True,
               help="START:STOP:N or T1,T2,... in N m for the operating map.")
-@json_option
-@_handle_errors
 def run(config: str, output: str | None, bifurcation_speeds: str, map_speeds: str,
         map_torques: str, as_json: bool) -> None:
     """The main job: check, modes, Campbell, Bode, bifurcation diagram, operating map.

@@ -1,7 +1,8 @@
 """What every command of the `gearrotor` command line shares.
 
-The click group :data:`main` the commands register on, the options and option types
-they share (configuration argument, ``-o``, ``--json``, the operating point, speeds,
+The click group :data:`main` and the decorator every command registers on it with
+(:func:`command`: the configuration argument, ``--json`` and the error handling in one
+order), the options and option types they share (``-o``, the operating point, speeds,
 torques, viscosities, the per-point run and executor options of the sweep commands),
 the speed-grid parser, the error handling (:func:`_handle_errors`: bad input exits with
 code 2 and one line, a failed run or sweep point with code 1), the first checks of a
@@ -194,18 +195,39 @@ def with_options(options: list[Callable]) -> Callable[[Callable], Callable]:
     return decorate
 
 
-config_argument = click.argument("config", type=click.Path(exists=True, dir_okay=False))
 output_option = click.option(
     "-o", "--output", "output", type=click.Path(file_okay=False), default=None,
     help="Directory for figures and data (default: none, nothing is written).",
 )
-json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 
 
 @click.group(cls=MainGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="gearrotor")
 def main() -> None:
     """Nonlinear dynamics of geared two-rotor systems (gear-rotor of CAES machines)."""
+
+
+def command(name: str | None = None, *, config: bool = True,
+            as_json: bool = True) -> Callable[[Callable], click.Command]:
+    """Register the decorated function as the command ``name`` of :data:`main`.
+
+    The one way every command is made, in this order: the argument CONFIG (a
+    configuration file that exists) first, then the options decorated below this
+    decorator in their order, ``--json`` last, and :func:`_handle_errors` around the
+    function.  ``config=False``: a command that reads something else declares its own
+    argument; ``as_json=False``: no ``--json``.  The name defaults to click's (the
+    function's name, ``_`` as ``-``).
+    """
+
+    def decorate(func: Callable) -> click.Command:
+        params = [click.Argument(["config"], type=click.Path(exists=True, dir_okay=False))]
+        cmd = main.command(name, params=params if config else [])(_handle_errors(func))
+        if as_json:
+            cmd.params.append(click.Option(["--json", "as_json"], is_flag=True,
+                                           help="Print one JSON object."))
+        return cmd
+
+    return decorate
 
 
 class Periods(click.ParamType):
@@ -284,7 +306,6 @@ def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity
     options += [
         click.option("-o", "--output", "output", type=click.Path(file_okay=False),
                      required=True, help="Directory for the store, figures and summary."),
-        json_option,
         click.option("--resume", is_flag=True, help="Continue the store in DIR."),
         click.option("--scheduler", default=None,
                      help="Address of a running Dask scheduler (tcp://host:8786) "

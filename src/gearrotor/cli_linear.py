@@ -19,12 +19,9 @@ from gearrotor.cli_common import (
     SPEED_OR_REST_RPM,
     UsageError,
     _emit,
-    _handle_errors,
     _load,
-    config_argument,
+    command,
     count_option,
-    json_option,
-    main,
     output_option,
     parse_speed_grid,
     save_figures,
@@ -67,11 +64,8 @@ def check_lines(summary: dict[str, Any]) -> list[str]:
     ]
 
 
-@main.command()
-@config_argument
+@command()
 @output_option
-@json_option
-@_handle_errors
 def check(config: str, output: str | None, as_json: bool) -> None:
     """Validate CONFIG and print a summary (DOFs, gear geometry, mesh stiffness).
 
@@ -92,15 +86,12 @@ def write_modes(result, out: Path) -> None:
     save_figures(result, out)
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("--speed", type=SPEED_OR_REST_RPM, default=None,
               help="Speed of rotor 1 [rpm] (default: operating.speed of CONFIG).")
 @click.option("-n", "--count", type=count_option(1, 10_000), default=12, show_default=True,
               help="Number of vibration modes to list.")
 @output_option
-@json_option
-@_handle_errors
 def modes(config: str, speed: float | None, count: int, output: str | None,
           as_json: bool) -> None:
     """Complex modes at one speed: frequency, damping ratio, whirl.
@@ -167,16 +158,13 @@ def _linear_grid(text: str, option: str, command: str) -> np.ndarray:
     return parse_speed_grid(text, option=option, limit=limit, estimate=estimate)
 
 
-@main.command(name="campbell")
-@config_argument
+@command("campbell")
 @click.option("--speeds", default=None,
               help="START:STOP:N in rpm of rotor 1 (default: analysis.campbell_speeds of "
                    "CONFIG).")
 @click.option("--modes", "n_modes", type=count_option(1, 10_000), default=None,
               help="Number of modes followed (default: analysis.campbell_modes of CONFIG).")
 @output_option
-@json_option
-@_handle_errors
 def campbell_command(config: str, speeds: str | None, n_modes: int | None,
                      output: str | None, as_json: bool) -> None:
     """Campbell diagram and critical speeds (crossings with 1x and mesh lines)."""
@@ -212,15 +200,12 @@ def write_bode(result, out: Path) -> None:
     save_figures(result, out)
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("--speeds", default=None,
               help="START:STOP:N in rpm of rotor 1 (default: analysis.bode_speeds of CONFIG).")
 @click.option("--node", "nodes", type=count_option(1), multiple=True,
               help="Global node (repeatable) (default: analysis.bode_nodes of CONFIG).")
 @output_option
-@json_option
-@_handle_errors
 def bode(config: str, speeds: str | None, nodes: tuple[int, ...], output: str | None,
          as_json: bool) -> None:
     """Unbalance response (Bode diagram) of rotor nodes versus speed."""

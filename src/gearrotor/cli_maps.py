@@ -29,12 +29,10 @@ from gearrotor.cli_common import (
     TORQUE_N_M,
     UsageError,
     _emit,
-    _handle_errors,
     _load,
     _run_options,
     check_sweep_size,
-    config_argument,
-    main,
+    command,
     save_figures,
     speed_axis,
     start_sweep,
@@ -118,8 +116,7 @@ _MAX_RUNS = click.option("--max-runs", "max_runs", type=int, default=24, show_de
                          help="Runs per speed at most, scan included.")
 
 
-@main.command(name="critical-viscosity")
-@config_argument
+@command("critical-viscosity")
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--viscosity-range", "viscosity_range", required=True,
               help="LO:HI in cP: the bracket searched at each speed.")
@@ -127,7 +124,6 @@ _MAX_RUNS = click.option("--max-runs", "max_runs", type=int, default=24, show_de
 @_SCAN
 @_MAX_RUNS
 @_run_options(viscosity=False, lyapunov=False, continuation=False)
-@_handle_errors
 def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance: float,
                        torque: float | None, **options) -> None:
     """Per speed, the viscosity where chaos ends (Fig. 10), its side found from the runs.
@@ -144,8 +140,7 @@ def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance
                   tolerance=tolerance, display="cP", torque=torque, **options)
 
 
-@main.command(name="critical-torque")
-@config_argument
+@command("critical-torque")
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--torque-range", "torque_range", required=True,
               help="LO:HI in N m: the bracket searched at each speed.")
@@ -156,7 +151,6 @@ def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance
 @_SCAN
 @_MAX_RUNS
 @_run_options(torque=False, lyapunov=False, continuation=False)
-@_handle_errors
 def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: float | None,
                     tolerance: float, viscosity: float | None, **options) -> None:
     """Per speed, the torque where chaos starts, ÷ rated (Fig. 13), its side from the runs.
@@ -177,15 +171,13 @@ def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: f
                   viscosity=None if viscosity is None else viscosity * 1e-3, **options)
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--variations", default="0.2,0.4", show_default=True,
               help="Variation rates |Δp/p0| of each parameter, applied down and up.")
 @click.option("--parameters", default="viscosity,torque", show_default=True,
               help="Parameters varied: viscosity, torque or both.")
 @_run_options(lyapunov=False)
-@_handle_errors
 def sensitivity(config: str, speeds: str, variations: str, parameters: str,
                 **options) -> None:
     """Chaotic speed range Q and its variation rate |ΔQ/Q| against |Δη/η0| and |ΔM/M| (Fig. 14).

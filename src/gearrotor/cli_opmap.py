@@ -26,10 +26,8 @@ from gearrotor.cli_common import (
     MAIN_JOB_OPTIONS,
     UsageError,
     _emit,
-    _handle_errors,
     _run_options,
-    config_argument,
-    main,
+    command,
     save_figures,
     speed_axis,
     start_sweep,
@@ -112,15 +110,13 @@ def summary_lines(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
-@main.command(name="operating-map")
-@config_argument
+@command("operating-map")
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--torques", default=None,
               help="START:STOP:N or T1,T2,... in N m (default: operating.torque).")
 @click.option("--viscosities", default=None,
               help="START:STOP:N or V1,V2,... in cP (default: lubricant.viscosity).")
 @_run_options(torque=False, viscosity=False, continuation=False)
-@_handle_errors
 def operating_map(config: str, speeds: str, torques: str | None, viscosities: str | None,
                   **options) -> None:
     """Operating-risk maps: each criterion's margin over speed x torque (x viscosity).

@@ -20,11 +20,8 @@ from gearrotor.api import InputError, reproduce_presets
 from gearrotor.cli_common import (
     UsageError,
     _emit,
-    _handle_errors,
     _load,
-    config_argument,
-    json_option,
-    main,
+    command,
 )
 from gearrotor.cli_input import Number, check_output
 
@@ -44,8 +41,7 @@ def _check_grid(text: str, option: str, *, at_least: int = 1) -> None:
                          "out with --only", key=option, value=text)
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("-o", "--output", "output", type=click.Path(file_okay=False), required=True,
               help="Directory for report.html, report.md, the figures and the data.")
 @click.option("--quick", is_flag=True,
@@ -77,8 +73,6 @@ def _check_grid(text: str, option: str, *, at_least: int = 1) -> None:
 @click.option("--only", default=None, metavar="SECTIONS",
               help="Comma-separated sections to compute (fig2, fig4-fig14, friction); the "
                    "others are reported 'not computed' (default: all).")
-@json_option
-@_handle_errors
 def reproduce(config: str, output: str, quick: bool, diagram_speeds: str | None,
               map_speeds: str | None, friction_speeds: str | None, workers: int | None,
               serial: bool, dpi: int, svg: bool, validation_md: str | None,

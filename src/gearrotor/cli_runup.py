@@ -20,11 +20,8 @@ from gearrotor.cli_common import (
     SPEED_RPM,
     UsageError,
     _emit,
-    _handle_errors,
     _load,
-    config_argument,
-    json_option,
-    main,
+    command,
     output_option,
     save_figures,
     with_options,
@@ -133,8 +130,7 @@ def _nodes(cfg, system, nodes):
     return node_list
 
 
-@main.command(name="runup")
-@config_argument
+@command("runup")
 @click.option("--from", "start", type=SPEED_RPM, default=None,
               help="Start speed of rotor 1 [rpm] (default: runup.start of CONFIG).")
 @click.option("--to", "stop", type=SPEED_RPM, default=None,
@@ -158,8 +154,6 @@ def _nodes(cfg, system, nodes):
               help="Speed band of one eigenbasis [rpm] (default 1000).")
 @click.option("--record-every", type=_COUNT, default=None, help="Record every N steps (default 8).")
 @output_option
-@json_option
-@_handle_errors
 def runup_command(config, start, stop, rate, step, dwell, table, nodes, steps_per_period,
                   segment_steps, band_width, record_every, output, as_json):
     """Run-up or coast-down through the resonances at a set acceleration (full mesh model)."""
@@ -198,8 +192,7 @@ def _write_runup(result, out: Path) -> None:
 STORE_NAME = "runup_rates.zarr"
 
 
-@main.command(name="runup-rates")
-@config_argument
+@command("runup-rates")
 @click.option("--rates", default=None,
               help="Accelerations R1,R2,... [rpm/s] (default: runup.rates).")
 @click.option("--from", "start", type=SPEED_RPM, default=None,
@@ -214,8 +207,6 @@ STORE_NAME = "runup_rates.zarr"
               help="Address of a running Dask scheduler (default: none, a local cluster).")
 @click.option("--workers", type=_WORKERS, default=None, help="Local Dask workers (default: cores).")
 @click.option("--serial", is_flag=True, help="Run in this process, without Dask.")
-@json_option
-@_handle_errors
 def runup_rates_command(config, rates, start, stop, nodes, steps_per_period, output, resume,
                         scheduler, workers, serial, as_json):
     """Peak response through each resonance against the acceleration (a Dask sweep)."""

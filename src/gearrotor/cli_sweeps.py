@@ -25,12 +25,9 @@ from gearrotor.cli_common import (
     MAX_SWEEP_POINTS,
     UsageError,
     _emit,
-    _handle_errors,
     _run_options,
     check_sweep_size,
-    config_argument,
-    json_option,
-    main,
+    command,
     save_figures,
     speed_axis,
     start_sweep,
@@ -119,19 +116,16 @@ def _summary_lines(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("--speeds", required=True,
               help="START:STOP:N in rpm of rotor 1 (V:V:1 or V: one speed).")
 @_run_options
-@_handle_errors
 def bifurcation(config: str, speeds: str, **options) -> None:
     """Bifurcation diagram against the speed: Poincaré samples, classes, Fig. 7 channels."""
     _run(config, [speed_axis(speeds)], **options)
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("--param", "params", multiple=True, required=True,
               help="PATH=START:STOP:N [unit], PATH=V1,V2,... [unit] or PATH=V [unit] "
                    "(repeatable, 1 to 3 axes), e.g. 'operating.speed=1000:20000:96 rpm'. "
@@ -141,7 +135,6 @@ def bifurcation(config: str, speeds: str, **options) -> None:
                    "of the configured value ('rotor*.bearings[*].cxx=x0.1,x1,x10', no unit), "
                    "each matched value scaled from its own.")
 @_run_options
-@_handle_errors
 def sweep(config: str, params: tuple[str, ...], **options) -> None:
     """Sweep 1 to 3 configuration values (continuation along the speed if swept)."""
     for text in params:  # before parse_axis builds the values of a huge grid
@@ -159,12 +152,10 @@ def sweep(config: str, params: tuple[str, ...], **options) -> None:
     _run(config, axes, labels=[f"--param {text!r}" for text in params], **options)
 
 
-@main.command()
+@command(config=False)
 @click.argument("store", type=click.Path(exists=True, file_okay=False))
 @click.option("-o", "--output", "output", type=click.Path(file_okay=False), required=True,
               help="Directory for the figures.")
-@json_option
-@_handle_errors
 def plot(store: str, output: str, as_json: bool) -> None:
     """Redraw the figures (bifurcation, response panels) of a sweep STORE."""
     check_output(output)
@@ -188,14 +179,12 @@ def plot(store: str, output: str, as_json: bool) -> None:
     _emit(summary, as_json, _summary_lines(summary) + summary["figures"])
 
 
-@main.command(name="compare-friction")
-@config_argument
+@command("compare-friction")
 @click.option("--speeds", required=True,
               help="START:STOP:N in rpm of rotor 1 (V:V:1 or V: one speed).")
 @click.option("--friction", type=Number(low=0.0, high=1.0), default=None,
               help="The constant friction coefficient (default: tribology.constant_friction).")
 @_run_options
-@_handle_errors
 def compare_friction(config: str, speeds: str, friction: float | None, **options) -> None:
     """Flash temperature, mu and P vs speed: lubrication-state friction against a constant mu.
 
