@@ -5,6 +5,7 @@ store, the sensitivity options, the run-up commands' node and executor messages.
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import pytest
@@ -13,8 +14,32 @@ from click.testing import CliRunner
 import gearrotor as gr
 from gearrotor.cli import main
 from gearrotor.cli_common import rerun_if_stale, write_json
+from gearrotor.cli_input import collect_warnings
+from gearrotor.cli_sweeps import write_sweep
 
 EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "caes_expander.toml")
+
+
+def test_a_sweep_summary_holds_its_own_warnings_then_the_recorded_ones(tmp_path):
+    """write_sweep (the summary.json of every sweep command, the critical maps' and the
+    sensitivity's too) keeps the result's own warnings and adds those recorded while the
+    command ran, each once: the list the command prints under --json."""
+
+    class Result:
+        summary = {"points": 2, "warnings": ["speed 2: undetermined", "seen twice"]}
+
+        def figures(self):
+            return {}
+
+    with collect_warnings():
+        warnings.warn("seen twice", stacklevel=1)
+        warnings.warn("a regression out of its range", stacklevel=1)
+        summary = write_sweep(Result(), tmp_path)
+    expected = ["speed 2: undetermined", "seen twice", "a regression out of its range"]
+    assert summary["warnings"] == expected
+    assert json.loads((tmp_path / "summary.json").read_text()) == {
+        "points": 2, "figures": [], "warnings": expected}
+    assert Result.summary["warnings"] == ["speed 2: undetermined", "seen twice"]
 
 
 @pytest.mark.parametrize("what", ["the diagram", "the map"])

@@ -116,14 +116,17 @@ def _load(config_path: str, *, linear: bool = False) -> api.Model:
     return model
 
 
-def _emit(payload: dict[str, Any], as_json: bool, lines: list[str]) -> None:
-    """Print the summary (JSON or lines); its ``warnings`` list is added to ``payload``.
-
-    Warnings the command put in ``payload`` itself come first, then those recorded
-    while it ran, each once.
-    """
+def all_warnings(payload: dict[str, Any]) -> list[str]:
+    """The warnings of a summary: those in ``payload["warnings"]`` (the command's or the
+    result's own) first, then those recorded while the command ran, each once."""
     own = list(payload.get("warnings") or [])
-    payload["warnings"] = own + [w for w in current_warnings() if w not in own]
+    return own + [w for w in current_warnings() if w not in own]
+
+
+def _emit(payload: dict[str, Any], as_json: bool, lines: list[str]) -> None:
+    """Print the summary (JSON or lines); its ``warnings`` list (:func:`all_warnings`) is
+    set in ``payload``."""
+    payload["warnings"] = all_warnings(payload)
     if as_json:
         click.echo(json.dumps(_json_safe(payload), indent=2))
     else:

@@ -33,10 +33,8 @@ from gearrotor.cli_common import (
     _run_options,
     check_sweep_size,
     command,
-    save_figures,
     speed_axis,
     start_sweep,
-    write_json,
 )
 from gearrotor.cli_input import Number, OutputDir, format_counts
 from gearrotor.cli_sweeps import write_sweep
@@ -91,8 +89,7 @@ def _run_critical(config_path: str, speeds: str, method: str, bracket, *, displa
             steps_per_period=steps_per_period, section=section, scan_points=scan_points,
             max_runs=max_runs, store=out / CRITICAL_STORE, progress=not as_json, **run,
             **options)
-    summary = result.summary | {"figures": save_figures(result, out)}
-    write_json(out / "summary.json", summary)
+    summary = write_sweep(result, out)
     lines = [f"{summary['points_done']} of {summary['points']} speeds, {summary['runs']} runs: "
              + format_counts({k: v for k, v in summary["status_counts"].items() if v})]
     for rpm, value, state, side in zip(summary["speeds_rpm"], summary["critical"],
@@ -207,8 +204,7 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
                                    progress=not as_json, **run, **options)
     for name, sub in result.results.items():
         write_sweep(sub, out / name)
-    summary = result.summary | {"figures": save_figures(result, out)}
-    write_json(out / "summary.json", summary)
+    summary = write_sweep(result, out)
     lines = []
     for name, entry in summary["parameters"].items():
         lines.append(f"{name}: Q = " + ", ".join(

@@ -26,6 +26,7 @@ from gearrotor.cli_common import (
     UsageError,
     _emit,
     _run_options,
+    all_warnings,
     check_sweep_size,
     command,
     save_figures,
@@ -37,7 +38,6 @@ from gearrotor.cli_input import (
     Number,
     OutputDir,
     check_output,
-    current_warnings,
     format_counts,
     format_quantity,
 )
@@ -59,9 +59,13 @@ def _si_options(options: dict[str, Any]) -> dict[str, Any]:
 
 
 def write_sweep(result, out: Path) -> dict[str, Any]:
-    """The figures and summary.json of a sweep result in ``out``; the summary written."""
-    summary = result.summary | {"figures": save_figures(result, out),
-                                "warnings": current_warnings()}
+    """The figures and summary.json of a sweep result in ``out``; the summary written.
+
+    Its ``warnings`` are the result's own, then those recorded so far (:func:`all_warnings`),
+    as the command prints them.
+    """
+    summary = result.summary | {"figures": save_figures(result, out)}
+    summary["warnings"] = all_warnings(summary)
     write_json(out / "summary.json", summary)
     return summary
 
