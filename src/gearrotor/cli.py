@@ -51,6 +51,7 @@ from gearrotor.cli_input import (
     format_counts,
     format_duration,
     format_quantity,
+    over_limit,
 )
 from gearrotor.cli_linear import check_lines, write_bode, write_campbell
 from gearrotor.cli_opmap import STORE_NAME as MAP_STORE
@@ -156,18 +157,17 @@ _BYTES_PER_RECORDED_STEP = 332.0
 def _check_run_length(periods: int, record: int, steps_per_period: int) -> None:
     """Refuse a simulate run whose length or recorded history is not sensible."""
     total, recorded = periods * steps_per_period, record * steps_per_period
+    per_period = f"at {steps_per_period} steps per mesh period"
     if total > MAX_SIMULATE_STEPS:
-        raise UsageError(
-            f"--periods {periods} at {steps_per_period} steps per mesh period is {total:.3g} "
-            f"steps, about {format_duration(total / _STEPS_PER_SECOND)} at "
-            f"{_STEPS_PER_SECOND:.2g} steps/s; at most {MAX_SIMULATE_STEPS:.2g} steps are "
-            "accepted: give fewer --periods", key="--periods", value=str(periods))
+        raise over_limit("--periods", periods, f"{per_period} is {total:.3g} steps, about "
+                         f"{format_duration(total / _STEPS_PER_SECOND)} at "
+                         f"{_STEPS_PER_SECOND:.2g} steps/s",
+                         limit=f"{MAX_SIMULATE_STEPS:.2g} steps", fix="give fewer --periods")
     if recorded > MAX_RECORDED_STEPS:
-        raise UsageError(
-            f"--record {record} at {steps_per_period} steps per mesh period records "
-            f"{recorded:.3g} steps, about {recorded * _BYTES_PER_RECORDED_STEP / 2**30:.3g} GiB;"
-            f" at most {MAX_RECORDED_STEPS:.2g} recorded steps are accepted: give a smaller "
-            "--record", key="--record", value=str(record))
+        raise over_limit("--record", record, f"{per_period} records {recorded:.3g} steps, about "
+                         f"{recorded * _BYTES_PER_RECORDED_STEP / 2**30:.3g} GiB",
+                         limit=f"{MAX_RECORDED_STEPS:.2g} recorded steps",
+                         fix="give a smaller --record")
 
 
 def _write_response_figures(result, stem: Path) -> None:

@@ -38,6 +38,7 @@ from gearrotor.cli_input import (
     collect_warnings,
     current_warnings,
     format_duration,
+    over_limit,
 )
 
 RPM = api.RPM  #: rad/s per rpm, the one definition of gearrotor.api.units
@@ -360,11 +361,10 @@ def check_sweep_size(option: str, text: str, points: int, model, *, steps_per_pe
                     bytes_per_point=cost["bytes"] if store else None,
                     seconds_per_point=seconds, what=what)
     if points * seconds > MAX_SWEEP_CORE_SECONDS:
-        raise UsageError(
-            f"{option} {text!r} asks for {points} {what}: at least "
-            f"{format_duration(points * seconds)} of computing on one core, more than the "
-            f"{format_duration(MAX_SWEEP_CORE_SECONDS)} accepted: use fewer points or "
-            "shorter --transient/--record", key=option, value=text)
+        raise over_limit(option, text, f"asks for {points} {what}: at least "
+                         f"{format_duration(points * seconds)} of computing on one core",
+                         limit=f"{format_duration(MAX_SWEEP_CORE_SECONDS)} of computing",
+                         fix="use fewer points or shorter --transient/--record")
 
 
 def executor_options(options: dict[str, Any]) -> dict[str, Any]:

@@ -54,6 +54,7 @@ __all__ = [
     "format_counts",
     "format_duration",
     "format_quantity",
+    "over_limit",
 ]
 
 
@@ -229,10 +230,26 @@ def check_grid_size(option: str, text: str, count: int, *, limit: int,
     if count <= limit:
         return
     size = "" if bytes_per_point is None else f"{format_bytes(count * bytes_per_point)} and "
-    raise UsageError(
-        f"{option} {text!r} asks for {count} {what}: about {size}"
-        f"{format_duration(count * seconds_per_point)}; at most {limit} are accepted: "
-        "use a coarser grid", key=option, value=text)
+    raise over_limit(option, text, f"asks for {count} {what}: about {size}"
+                     f"{format_duration(count * seconds_per_point)}", limit=str(limit),
+                     fix="use a coarser grid")
+
+
+def over_limit(option: str, value: Any, asks: str, *, limit: str, fix: str) -> UsageError:
+    """The refusal of an option's value that asks for more than a limit accepts.
+
+    One message for every such limit: ``{option} {value} {asks}; at most {limit} are
+    accepted: {fix}`` (``value`` quoted when it is text as typed, a number as it is;
+    ``asks``: what the value amounts to, with the estimate; ``limit``: the largest amount,
+    with its unit).  Returned, for the caller to raise.
+
+    >>> over_limit("--periods", 5, "is 5e+09 steps", limit="2e+09 steps",
+    ...            fix="give fewer --periods").format_message()
+    '--periods 5 is 5e+09 steps; at most 2e+09 steps are accepted: give fewer --periods'
+    """
+    shown = repr(value) if isinstance(value, str) else str(value)
+    return UsageError(f"{option} {shown} {asks}; at most {limit} are accepted: {fix}",
+                      key=option, value=str(value))
 
 
 # ------------------------------------------------------------------ output paths

@@ -40,6 +40,7 @@ from gearrotor.cli_input import (
     check_output,
     format_counts,
     format_quantity,
+    over_limit,
 )
 
 __all__ = ["STORE_NAME", "bifurcation", "compare_friction", "main_job_bifurcation", "plot",
@@ -144,9 +145,9 @@ def sweep(config: str, params: tuple[str, ...], **options) -> None:
     for text in params:  # before parse_axis builds the values of a huge grid
         grid = re.search(r"=\s*[^:,\s]+:[^:,\s]+:\s*(\d+)", text)
         if grid is not None and int(grid[1]) > MAX_SWEEP_POINTS:
-            raise UsageError(f"--param {text!r} asks for {int(grid[1])} values, more than the "
-                             f"{MAX_SWEEP_POINTS} points a sweep accepts: use a coarser grid",
-                             key="--param", value=text)
+            raise over_limit("--param", text, f"asks for {int(grid[1])} values",
+                             limit=f"{MAX_SWEEP_POINTS} points of a sweep",
+                             fix="use a coarser grid")
     axes = []
     for text in params:
         try:
