@@ -211,24 +211,23 @@ def main() -> None:
     """Nonlinear dynamics of geared two-rotor systems (gear-rotor of CAES machines)."""
 
 
-def command(name: str | None = None, *, config: bool = True,
-            as_json: bool = True) -> Callable[[Callable], click.Command]:
+def command(name: str | None = None, *,
+            config: bool = True) -> Callable[[Callable], click.Command]:
     """Register the decorated function as the command ``name`` of :data:`main`.
 
     The one way every command is made, in this order: the argument CONFIG (a
     configuration file that exists) first, then the options decorated below this
-    decorator in their order, ``--json`` last, and :func:`_handle_errors` around the
-    function.  ``config=False``: a command that reads something else declares its own
-    argument; ``as_json=False``: no ``--json``.  The name defaults to click's (the
+    decorator in their order, ``--json`` last (every command has it), and
+    :func:`_handle_errors` around the function.  ``config=False``: a command that reads
+    something else declares its own argument.  The name defaults to click's (the
     function's name, ``_`` as ``-``).
     """
 
     def decorate(func: Callable) -> click.Command:
         params = [click.Argument(["config"], type=click.Path(exists=True, dir_okay=False))]
         cmd = main.command(name, params=params if config else [])(_handle_errors(func))
-        if as_json:
-            cmd.params.append(click.Option(["--json", "as_json"], is_flag=True,
-                                           help="Print one JSON object."))
+        cmd.params.append(click.Option(["--json", "as_json"], is_flag=True,
+                                       help="Print one JSON object."))
         return cmd
 
     return decorate
