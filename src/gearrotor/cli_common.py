@@ -1,7 +1,8 @@
 """What every command of the `gearrotor` command line shares.
 
-The click group :data:`main` the commands register on, the options and option types
-they share (configuration argument, ``-o``, ``--json``, the operating point, speeds,
+The click group :data:`main` and the decorator every command registers on it with
+(:func:`command`: the configuration argument, ``--json`` and the error handling in one
+order), the options and option types they share (``-o``, the operating point, speeds,
 torques, viscosities, the per-point run and executor options of the sweep commands),
 the speed-grid parser, the error handling (:func:`_handle_errors`: bad input exits with
 code 2 and one line, a failed run or sweep point with code 1), the first checks of a
@@ -37,6 +38,7 @@ from gearrotor.cli_input import (
     collect_warnings,
     current_warnings,
     format_duration,
+    over_limit,
 )
 
 RPM = api.RPM  #: rad/s per rpm, the one definition of gearrotor.api.units
@@ -115,14 +117,17 @@ def _load(config_path: str, *, linear: bool = False) -> api.Model:
     return model
 
 
-def _emit(payload: dict[str, Any], as_json: bool, lines: list[str]) -> None:
-    """Print the summary (JSON or lines); its ``warnings`` list is added to ``payload``.
-
-    Warnings the command put in ``payload`` itself come first, then those recorded
-    while it ran, each once.
-    """
+def all_warnings(payload: dict[str, Any]) -> list[str]:
+    """The warnings of a summary: those in ``payload["warnings"]`` (the command's or the
+    result's own) first, then those recorded while the command ran, each once."""
     own = list(payload.get("warnings") or [])
-    payload["warnings"] = own + [w for w in current_warnings() if w not in own]
+    return own + [w for w in current_warnings() if w not in own]
+
+
+def _emit(payload: dict[str, Any], as_json: bool, lines: list[str]) -> None:
+    """Print the summary (JSON or lines); its ``warnings`` list (:func:`all_warnings`) is
+    set in ``payload``."""
+    payload["warnings"] = all_warnings(payload)
     if as_json:
         click.echo(json.dumps(_json_safe(payload), indent=2))
     else:
@@ -194,18 +199,38 @@ def with_options(options: list[Callable]) -> Callable[[Callable], Callable]:
     return decorate
 
 
-config_argument = click.argument("config", type=click.Path(exists=True, dir_okay=False))
 output_option = click.option(
     "-o", "--output", "output", type=click.Path(file_okay=False), default=None,
     help="Directory for figures and data (default: none, nothing is written).",
 )
-json_option = click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 
 
 @click.group(cls=MainGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(package_name="gearrotor")
 def main() -> None:
     """Nonlinear dynamics of geared two-rotor systems (gear-rotor of CAES machines)."""
+
+
+def command(name: str | None = None, *,
+            config: bool = True) -> Callable[[Callable], click.Command]:
+    """Register the decorated function as the command ``name`` of :data:`main`.
+
+    The one way every command is made, in this order: the argument CONFIG (a
+    configuration file that exists) first, then the options decorated below this
+    decorator in their order, ``--json`` last (every command has it), and
+    :func:`_handle_errors` around the function.  ``config=False``: a command that reads
+    something else declares its own argument.  The name defaults to click's (the
+    function's name, ``_`` as ``-``).
+    """
+
+    def decorate(func: Callable) -> click.Command:
+        params = [click.Argument(["config"], type=click.Path(exists=True, dir_okay=False))]
+        cmd = main.command(name, params=params if config else [])(_handle_errors(func))
+        cmd.params.append(click.Option(["--json", "as_json"], is_flag=True,
+                                       help="Print one JSON object."))
+        return cmd
+
+    return decorate
 
 
 class Periods(click.ParamType):
@@ -284,7 +309,6 @@ def _run_options(func: Callable | None = None, *, torque: bool = True, viscosity
     options += [
         click.option("-o", "--output", "output", type=click.Path(file_okay=False),
                      required=True, help="Directory for the store, figures and summary."),
-        json_option,
         click.option("--resume", is_flag=True, help="Continue the store in DIR."),
         click.option("--scheduler", default=None,
                      help="Address of a running Dask scheduler (tcp://host:8786) "
@@ -336,11 +360,10 @@ def check_sweep_size(option: str, text: str, points: int, model, *, steps_per_pe
                     bytes_per_point=cost["bytes"] if store else None,
                     seconds_per_point=seconds, what=what)
     if points * seconds > MAX_SWEEP_CORE_SECONDS:
-        raise UsageError(
-            f"{option} {text!r} asks for {points} {what}: at least "
-            f"{format_duration(points * seconds)} of computing on one core, more than the "
-            f"{format_duration(MAX_SWEEP_CORE_SECONDS)} accepted: use fewer points or "
-            "shorter --transient/--record", key=option, value=text)
+        raise over_limit(option, text, f"asks for {points} {what}: at least "
+                         f"{format_duration(points * seconds)} of computing on one core",
+                         limit=f"{format_duration(MAX_SWEEP_CORE_SECONDS)} of computing",
+                         fix="use fewer points or shorter --transient/--record")
 
 
 def executor_options(options: dict[str, Any]) -> dict[str, Any]:

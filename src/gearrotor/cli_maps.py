@@ -29,16 +29,12 @@ from gearrotor.cli_common import (
     TORQUE_N_M,
     UsageError,
     _emit,
-    _handle_errors,
     _load,
     _run_options,
     check_sweep_size,
-    config_argument,
-    main,
-    save_figures,
+    command,
     speed_axis,
     start_sweep,
-    write_json,
 )
 from gearrotor.cli_input import Number, OutputDir, format_counts
 from gearrotor.cli_sweeps import write_sweep
@@ -93,8 +89,7 @@ def _run_critical(config_path: str, speeds: str, method: str, bracket, *, displa
             steps_per_period=steps_per_period, section=section, scan_points=scan_points,
             max_runs=max_runs, store=out / CRITICAL_STORE, progress=not as_json, **run,
             **options)
-    summary = result.summary | {"figures": save_figures(result, out)}
-    write_json(out / "summary.json", summary)
+    summary = write_sweep(result, out)
     lines = [f"{summary['points_done']} of {summary['points']} speeds, {summary['runs']} runs: "
              + format_counts({k: v for k, v in summary["status_counts"].items() if v})]
     for rpm, value, state, side in zip(summary["speeds_rpm"], summary["critical"],
@@ -118,8 +113,7 @@ _MAX_RUNS = click.option("--max-runs", "max_runs", type=int, default=24, show_de
                          help="Runs per speed at most, scan included.")
 
 
-@main.command(name="critical-viscosity")
-@config_argument
+@command("critical-viscosity")
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--viscosity-range", "viscosity_range", required=True,
               help="LO:HI in cP: the bracket searched at each speed.")
@@ -127,7 +121,6 @@ _MAX_RUNS = click.option("--max-runs", "max_runs", type=int, default=24, show_de
 @_SCAN
 @_MAX_RUNS
 @_run_options(viscosity=False, lyapunov=False, continuation=False)
-@_handle_errors
 def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance: float,
                        torque: float | None, **options) -> None:
     """Per speed, the viscosity where chaos ends (Fig. 10), its side found from the runs.
@@ -144,8 +137,7 @@ def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance
                   tolerance=tolerance, display="cP", torque=torque, **options)
 
 
-@main.command(name="critical-torque")
-@config_argument
+@command("critical-torque")
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--torque-range", "torque_range", required=True,
               help="LO:HI in N m: the bracket searched at each speed.")
@@ -156,7 +148,6 @@ def critical_viscosity(config: str, speeds: str, viscosity_range: str, tolerance
 @_SCAN
 @_MAX_RUNS
 @_run_options(torque=False, lyapunov=False, continuation=False)
-@_handle_errors
 def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: float | None,
                     tolerance: float, viscosity: float | None, **options) -> None:
     """Per speed, the torque where chaos starts, ÷ rated (Fig. 13), its side from the runs.
@@ -177,15 +168,13 @@ def critical_torque(config: str, speeds: str, torque_range: str, rated_torque: f
                   viscosity=None if viscosity is None else viscosity * 1e-3, **options)
 
 
-@main.command()
-@config_argument
+@command()
 @click.option("--speeds", required=True, help="START:STOP:N in rpm of rotor 1.")
 @click.option("--variations", default="0.2,0.4", show_default=True,
               help="Variation rates |Δp/p0| of each parameter, applied down and up.")
 @click.option("--parameters", default="viscosity,torque", show_default=True,
               help="Parameters varied: viscosity, torque or both.")
 @_run_options(lyapunov=False)
-@_handle_errors
 def sensitivity(config: str, speeds: str, variations: str, parameters: str,
                 **options) -> None:
     """Chaotic speed range Q and its variation rate |ΔQ/Q| against |Δη/η0| and |ΔM/M| (Fig. 14).
@@ -215,8 +204,7 @@ def sensitivity(config: str, speeds: str, variations: str, parameters: str,
                                    progress=not as_json, **run, **options)
     for name, sub in result.results.items():
         write_sweep(sub, out / name)
-    summary = result.summary | {"figures": save_figures(result, out)}
-    write_json(out / "summary.json", summary)
+    summary = write_sweep(result, out)
     lines = []
     for name, entry in summary["parameters"].items():
         lines.append(f"{name}: Q = " + ", ".join(
