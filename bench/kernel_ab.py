@@ -16,10 +16,13 @@ ratio should be ~1).
 The case ``runup-tribology`` (not in the default ``--cases``) times the run-up kernel
 (``kernels.runup``, full mesh model, the example's ramp at 500 rpm/s from
 ``--runup-start`` over ``--runup-span`` rpm) as ``run_runup`` calls it: ns per step over the
-kernel calls only (``RunupResult.kernel_seconds``), the bands prepared by the same code.
+kernel calls only (``RunupResult.kernel_seconds``; with ``--clock thread`` the CPU time of
+the whole ``run_runup`` in this thread), the bands prepared by the same code.  The modal and
+dense cases record DOF 0 every ``--record-every`` steps.
 
     python bench/kernel_ab.py --base f920815 [--pairs 15] [--steps 300000] [--dense-steps 30000]
                               [--cases modal-tribology,...,runup-tribology]
+                              [--clock wall|thread] [--record-every 1000]
 """
 
 from __future__ import annotations
