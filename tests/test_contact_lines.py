@@ -11,8 +11,6 @@ from gearrotor.geometry.contact_lines import (
     ContactLines,
     contact_line_length,
     contact_line_length_for_pair,
-    contact_line_length_split,
-    contact_line_length_split_for_pair,
     contact_line_segments,
     contact_lines_for_pair,
     default_line_count,
@@ -141,7 +139,8 @@ def test_split_on_paper_pair_and_pitch_position():
     x_P = s_C - s_A = 5.316 mm (MODEL.md Sect. 2 numbers); round-off tolerance on the sum.
     """
     g = paper_pair()
-    above, below = contact_line_length_split_for_pair(g, PHASE)
+    above, below = (part.sum(axis=-1) for part in
+                    split_at_pitch_line(contact_lines_for_pair(g, PHASE), g.s_C - g.s_A))
     total = contact_line_length_for_pair(g, PHASE)
     np.testing.assert_allclose(above + below, total, rtol=1e-13)
     assert g.pitch_position * 1e3 == pytest.approx(27.514 - 22.198, abs=1e-3)
@@ -218,7 +217,8 @@ def test_length_periodic_and_bounded(params, phase, shift):
 @given(params=geometry_strategy, phase=st.floats(0.0, 1.0), pitch=st.floats(-0.01, 0.06))
 def test_split_adds_up_and_limits(params, phase, pitch):
     """Properties: above + below = L; x_P <= 0 puts all above, x_P >= g_alpha all below."""
-    above, below = contact_line_length_split(phase, pitch_position=pitch, **params)
+    above, below = (float(part.sum()) for part in
+                    split_at_pitch_line(contact_line_segments(phase, **params), pitch))
     total = contact_line_length(phase, **params)
     assert above + below == pytest.approx(total, rel=1e-12, abs=1e-15)
     assert above >= 0.0 and below >= 0.0

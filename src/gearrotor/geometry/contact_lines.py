@@ -41,11 +41,9 @@ from gearrotor.geometry.involute import positive_float
 __all__ = [
     "ContactLines",
     "contact_line_length",
-    "contact_line_length_split",
     "contact_line_segments",
     "contact_lines_for_pair",
     "contact_line_length_for_pair",
-    "contact_line_length_split_for_pair",
     "default_line_count",
     "split_at_pitch_line",
 ]
@@ -217,7 +215,8 @@ def split_at_pitch_line(lines: ContactLines, pitch_position):
         addendum) [m].
     below : ndarray
         Length with x <= x_P (between A and the pitch line, the pinion dedendum) [m].
-        ``above + below == lines.length``.
+        ``above + below == lines.length``; summed over the lines (the last axis) they are
+        the total length above and below the pitch line.
 
     Notes
     -----
@@ -282,52 +281,8 @@ def contact_line_length(
     return total if total.ndim else float(total)
 
 
-def contact_line_length_split(
-    mesh_phase, *, path_length, face_width, base_helix_angle, base_pitch, pitch_position
-):
-    """Total contact-line length above and below the pitch line.
-
-    Parameters
-    ----------
-    {mesh_phase}
-    {pair}
-    pitch_position : float
-        x_P = s_C - s_A [m].
-
-    Returns
-    -------
-    above : float or ndarray
-        Sum over the lines of the parts with x > x_P [m].
-    below : float or ndarray
-        Sum of the parts with x <= x_P [m]; above + below = L(t).
-
-    Notes
-    -----
-    Kar & Mohanty (2007); Eq. (16) of the paper uses (above - below)/L(t).
-
-    Examples
-    --------
-    >>> above, below = contact_line_length_split(0.25, path_length=1.5, face_width=0.1,
-    ...     base_helix_angle=0.0, base_pitch=1.0, pitch_position=0.5)
-    >>> round(above, 12), round(below, 12)
-    (0.1, 0.1)
-    """
-    lines = contact_line_segments(
-        mesh_phase,
-        path_length=path_length,
-        face_width=face_width,
-        base_helix_angle=base_helix_angle,
-        base_pitch=base_pitch,
-    )
-    above, below = split_at_pitch_line(lines, pitch_position)
-    above, below = above.sum(axis=-1), below.sum(axis=-1)
-    if above.ndim == 0:
-        return float(above), float(below)
-    return above, below
-
-
 fill_docstrings(default_line_count, contact_line_segments, contact_line_length,
-                contact_line_length_split, mesh_phase=_MESH_PHASE, pair=_PAIR)
+                mesh_phase=_MESH_PHASE, pair=_PAIR)
 
 
 def _pair_kwargs(geometry):
@@ -370,13 +325,3 @@ def contact_lines_for_pair(geometry, mesh_phase, *, max_lines=None) -> ContactLi
 def contact_line_length_for_pair(geometry, mesh_phase):
     """:func:`contact_line_length` for a gear pair geometry [m]."""
     return contact_line_length(mesh_phase, **_pair_kwargs(geometry))
-
-
-def contact_line_length_split_for_pair(geometry, mesh_phase):
-    """:func:`contact_line_length_split` for a gear pair geometry, split at x_P = s_C - s_A.
-
-    Returns (above, below) [m].
-    """
-    return contact_line_length_split(
-        mesh_phase, pitch_position=geometry.s_C - geometry.s_A, **_pair_kwargs(geometry)
-    )
