@@ -5,6 +5,7 @@ store, the sensitivity options, the run-up commands' node and executor messages.
 from __future__ import annotations
 
 import json
+import time
 import warnings
 from pathlib import Path
 
@@ -13,9 +14,8 @@ from click.testing import CliRunner
 
 import gearrotor as gr
 from gearrotor.cli import main
-from gearrotor.cli_common import rerun_if_stale, write_json
+from gearrotor.cli_common import rerun_if_stale, write_json, write_sweep
 from gearrotor.cli_input import collect_warnings
-from gearrotor.cli_sweeps import write_sweep
 
 EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "caes_expander.toml")
 
@@ -40,6 +40,13 @@ def test_a_sweep_summary_holds_its_own_warnings_then_the_recorded_ones(tmp_path)
     assert json.loads((tmp_path / "summary.json").read_text()) == {
         "points": 2, "figures": [], "warnings": expected}
     assert Result.summary["warnings"] == ["speed 2: undetermined", "seen twice"]
+    # the operating map's summary.json also carries its wall time, the figures included
+    later = tmp_path / "map"
+    later.mkdir()
+    summary = write_sweep(Result(), later, started=time.perf_counter() - 5.0)
+    assert summary["wall_time_s"] >= 5.0
+    assert json.loads((later / "summary.json").read_text())["wall_time_s"] == pytest.approx(
+        summary["wall_time_s"])
 
 
 @pytest.mark.parametrize("what", ["the diagram", "the map"])

@@ -21,6 +21,7 @@ import functools
 import json
 import math
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -411,6 +412,21 @@ def save_figures(result, out) -> list[str]:
     for stem, fig in result.figures().items():
         written += [str(p) for p in save_figure(fig, out / stem)]
     return written
+
+
+def write_sweep(result, out: Path, *, started: float | None = None) -> dict[str, Any]:
+    """The figures and summary.json of a sweep or map result in ``out``; the summary written.
+
+    Its ``warnings`` are the result's own, then those recorded so far (:func:`all_warnings`),
+    as the command prints them.  ``started``: a ``time.perf_counter()`` reading; the summary
+    then holds ``wall_time_s``, the time since, figures included.
+    """
+    summary = result.summary | {"figures": save_figures(result, out)}
+    summary["warnings"] = all_warnings(summary)
+    if started is not None:
+        summary["wall_time_s"] = time.perf_counter() - started
+    write_json(out / "summary.json", summary)
+    return summary
 
 
 def _executor(serial: bool, scheduler: str | None) -> str:

@@ -35,9 +35,9 @@ from gearrotor.cli_common import (
     command,
     speed_axis,
     start_sweep,
+    write_sweep,
 )
 from gearrotor.cli_input import Number, OutputDir, format_counts
-from gearrotor.cli_sweeps import write_sweep
 
 __all__ = ["critical_torque", "critical_viscosity", "sensitivity"]
 

@@ -31,7 +31,7 @@ from gearrotor.cli_common import (
     save_figures,
     speed_axis,
     start_sweep,
-    write_json,
+    write_sweep,
 )
 
 __all__ = ["STORE_NAME", "operating_map", "parse_values", "run_operating_map"]
@@ -73,10 +73,7 @@ def run_operating_map(config_path: str, *, speeds: str, torques: str | None,
                                  steps_per_period=steps_per_period, section=section,
                                  lyapunov=with_lyapunov, store=out / STORE_NAME,
                                  progress=progress and not as_json, **run)
-    summary = result.summary | {"figures": save_figures(result, out)}
-    summary["wall_time_s"] = time.perf_counter() - started
-    write_json(out / "summary.json", summary)
-    return summary
+    return write_sweep(result, out, started=started)
 
 
 def summary_lines(summary: dict[str, Any]) -> list[str]:

@@ -26,13 +26,12 @@ from gearrotor.cli_common import (
     UsageError,
     _emit,
     _run_options,
-    all_warnings,
     check_sweep_size,
     command,
     save_figures,
     speed_axis,
     start_sweep,
-    write_json,
+    write_sweep,
 )
 from gearrotor.cli_input import (
     Number,
@@ -44,7 +43,7 @@ from gearrotor.cli_input import (
 )
 
 __all__ = ["STORE_NAME", "bifurcation", "compare_friction", "main_job_bifurcation", "plot",
-           "sweep", "write_sweep"]
+           "sweep"]
 
 STORE_NAME = "sweep.zarr"
 
@@ -57,18 +56,6 @@ def _si_options(options: dict[str, Any]) -> dict[str, Any]:
     if "with_lyapunov" in values:
         values["lyapunov"] = values.pop("with_lyapunov")
     return values
-
-
-def write_sweep(result, out: Path) -> dict[str, Any]:
-    """The figures and summary.json of a sweep result in ``out``; the summary written.
-
-    Its ``warnings`` are the result's own, then those recorded so far (:func:`all_warnings`),
-    as the command prints them.
-    """
-    summary = result.summary | {"figures": save_figures(result, out)}
-    summary["warnings"] = all_warnings(summary)
-    write_json(out / "summary.json", summary)
-    return summary
 
 
 def _run(config_path: str, axes: Sequence, *, output, as_json, emit=True,
